@@ -1,0 +1,218 @@
+//! Logging through the importer's `fmi2CallbackLogger`.
+//!
+//! Messages are formatted by us into a fixed buffer inside the instance (no heap allocation, so
+//! the step path may log) and handed to the variadic logger through the fixed format "%s", so
+//! a '%' in a message is never interpreted. (fmpy formats varargs with a native logger proxy.)
+//!
+//! Debug categories follow `loggingOn` and `fmi2SetDebugLogging`. Messages of status Error and
+//! Fatal are not debug logging: they are always passed to the logger, so that every fmi2Error
+//! has its reason on record.
+
+use std::ffi::{c_char, CStr, CString};
+use std::fmt::{self, Write};
+
+use crate::sys;
+
+/// A log category: an index into the instance's category list (the five standard ones first,
+/// then the model's extras from `ModelInfo::extra_log_categories`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Category(pub u8);
+
+impl Category {
+    pub const EVENTS: Category = Category(0);
+    pub const WARNING: Category = Category(1);
+    pub const ERROR: Category = Category(2);
+    pub const FATAL: Category = Category(3);
+    pub const ALL: Category = Category(4);
+    /// The model's n-th extra category.
+    pub const fn model(n: u8) -> Category {
+        Category(5 + n)
+    }
+}
+
+pub const STANDARD_CATEGORIES: [(&str, &str); 5] = [
+    ("logEvents", "Events: initialization, mode switches, terminations"),
+    ("logStatusWarning", "Calls that returned fmi2Warning"),
+    ("logStatusError", "Calls that returned fmi2Error (always logged)"),
+    ("logStatusFatal", "Calls that returned fmi2Fatal (always logged)"),
+    ("logAll", "Every message of every category"),
+];
+
+/// Severity of a message (the fmi2Status passed to the logger).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Level {
+    Ok,
+    Warning,
+    Error,
+    Fatal,
+}
+
+const BUF: usize = 1024;
+
+struct FixedBuf {
+    bytes: [u8; BUF],
+    len: usize,
+}
+
+impl Write for FixedBuf {
+    fn write_str(&mut self, s: &str) -> fmt::Result {
+        // Keep one byte for the terminating NUL; truncate silently at a char boundary.
+        for ch in s.chars() {
+            let mut tmp = [0u8; 4];
+            let enc = ch.encode_utf8(&mut tmp).as_bytes();
+            let enc: &[u8] = if ch == '\0' { b"?" } else { enc };
+            if self.len + enc.len() >= BUF {
+                return Ok(());
+            }
+            self.bytes[self.len..self.len + enc.len()].copy_from_slice(enc);
+            self.len += enc.len();
+        }
+        Ok(())
+    }
+}
+
+/// The logging state of one instance.
+pub struct Logger {
+    callbacks: sys::fmi2CallbackFunctions,
+    instance_name: CString,
+    category_names: Vec<CString>,
+    enabled: Vec<bool>,
+    buf: FixedBuf,
+    /// When set, every message is also recorded here (for tests of the runtime).
+    pub capture: Option<Vec<String>>,
+}
+
+// The callbacks are plain function pointers and an opaque environment pointer that the
+// importer hands us for use from whichever thread calls the instance.
+unsafe impl Send for Logger {}
+
+impl Logger {
+    pub fn new(
+        callbacks: sys::fmi2CallbackFunctions,
+        instance_name: CString,
+        extra: &[(&str, &str)],
+        logging_on: bool,
+    ) -> Self {
+        let category_names: Vec<CString> = STANDARD_CATEGORIES
+            .iter()
+            .chain(extra.iter())
+            .map(|(n, _)| CString::new(*n).unwrap_or_default())
+            .collect();
+        let n = category_names.len();
+        Logger {
+            callbacks,
+            instance_name,
+            category_names,
+            enabled: vec![logging_on; n],
+            buf: FixedBuf { bytes: [0; BUF], len: 0 },
+            capture: None,
+        }
+    }
+
+    /// A logger with no importer behind it (for driving a model from Rust): messages are only
+    /// recorded in `capture`.
+    pub fn silent(extra: &[(&str, &str)]) -> Self {
+        let callbacks = sys::fmi2CallbackFunctions {
+            logger: None,
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: std::ptr::null_mut(),
+        };
+        let mut l = Logger::new(callbacks, CString::new("rust").unwrap_or_default(), extra, true);
+        l.capture = Some(Vec::new());
+        l
+    }
+
+    pub fn instance_name(&self) -> &str {
+        self.instance_name.to_str().unwrap_or("?")
+    }
+
+    /// fmi2SetDebugLogging: `names` empty means every category.
+    pub fn set_debug_logging(&mut self, on: bool, names: &[&str]) -> Result<(), String> {
+        if names.is_empty() {
+            self.enabled.iter_mut().for_each(|e| *e = on);
+            return Ok(());
+        }
+        let mut idx = Vec::with_capacity(names.len());
+        for n in names {
+            match self.category_names.iter().position(|c| c.to_bytes() == n.as_bytes()) {
+                Some(i) => idx.push(i),
+                None => {
+                    let known: Vec<&str> = self.category_names.iter().map(|c| c.to_str().unwrap_or("")).collect();
+                    return Err(format!("unknown log category \"{n}\" (known: {})", known.join(", ")));
+                }
+            }
+        }
+        for i in idx {
+            self.enabled[i] = on;
+        }
+        Ok(())
+    }
+
+    /// Whether a message of this category and level would be passed on.
+    pub fn enabled(&self, cat: Category, level: Level) -> bool {
+        matches!(level, Level::Error | Level::Fatal)
+            || self.enabled.get(cat.0 as usize).copied().unwrap_or(false)
+            || self.enabled.get(Category::ALL.0 as usize).copied().unwrap_or(false)
+    }
+
+    pub fn log(&mut self, level: Level, cat: Category, args: fmt::Arguments) {
+        if !self.enabled(cat, level) {
+            return;
+        }
+        self.buf.len = 0;
+        let _ = self.buf.write_fmt(args);
+        let len = self.buf.len;
+        self.buf.bytes[len] = 0;
+        if let Some(c) = self.capture.as_mut() {
+            c.push(String::from_utf8_lossy(&self.buf.bytes[..len]).into_owned());
+        }
+        let status = match level {
+            Level::Ok => sys::fmi2Status_fmi2OK,
+            Level::Warning => sys::fmi2Status_fmi2Warning,
+            Level::Error => sys::fmi2Status_fmi2Error,
+            Level::Fatal => sys::fmi2Status_fmi2Fatal,
+        };
+        let cat_name: &CStr = self
+            .category_names
+            .get(cat.0 as usize)
+            .map(|c| c.as_c_str())
+            .unwrap_or(c"logAll");
+        if let Some(logger) = self.callbacks.logger {
+            // SAFETY: the logger is the importer's callback, valid for the instance's life;
+            // every string passed is NUL-terminated and outlives the call.
+            unsafe {
+                logger(
+                    self.callbacks.componentEnvironment,
+                    self.instance_name.as_ptr(),
+                    status,
+                    cat_name.as_ptr(),
+                    c"%s".as_ptr(),
+                    self.buf.bytes.as_ptr() as *const c_char,
+                );
+            }
+        }
+    }
+}
+
+/// The handle a model gets to log from `initialize` and `do_step`.
+pub struct Log<'a> {
+    pub(crate) logger: &'a mut Logger,
+}
+
+impl<'a> Log<'a> {
+    pub fn new(logger: &'a mut Logger) -> Self {
+        Log { logger }
+    }
+    pub fn enabled(&self, cat: Category) -> bool {
+        self.logger.enabled(cat, Level::Ok)
+    }
+    /// An informational message in `cat`.
+    pub fn info(&mut self, cat: Category, args: fmt::Arguments) {
+        self.logger.log(Level::Ok, cat, args);
+    }
+    pub fn warning(&mut self, args: fmt::Arguments) {
+        self.logger.log(Level::Warning, Category::WARNING, args);
+    }
+}

@@ -1,0 +1,305 @@
+//! What a model provides: a table of variables, start values in that table, and a step.
+//!
+//! The runtime owns the values (a [`Store`] indexed by value reference) and enforces who may set
+//! what, when; the model reads its inputs and parameters from the store and writes its outputs
+//! into it. One table therefore drives the value-reference dispatch, the checks, and the XML.
+
+use serde::{Deserialize, Serialize};
+use std::ffi::CString;
+
+use crate::logging::Log;
+
+/// FMI 2.0 causality (section 2.2.7).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+    Independent,
+}
+
+/// FMI 2.0 variability (section 2.2.7).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+/// FMI 2.0 `initial` attribute.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Initial {
+    Exact,
+    Approx,
+    Calculated,
+}
+
+/// The base type of a variable, with the attributes of its type element.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Type {
+    Real { unit: &'static str, min: Option<f64>, max: Option<f64> },
+    Integer { min: Option<i32>, max: Option<i32> },
+    Boolean,
+    String,
+}
+
+impl Type {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Type::Real { .. } => "Real",
+            Type::Integer { .. } => "Integer",
+            Type::Boolean => "Boolean",
+            Type::String => "String",
+        }
+    }
+}
+
+/// A start value, of the variable's base type.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Start {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(&'static str),
+}
+
+/// One `ScalarVariable`. Build with the `const fn` constructors, e.g.
+/// `Variable::input("phi", V::Phi as u32, "rad", "roll angle")`.
+#[derive(Clone, Copy, Debug)]
+pub struct Variable {
+    pub name: &'static str,
+    pub vr: u32,
+    pub ty: Type,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub initial: Option<Initial>,
+    pub start: Option<Start>,
+    pub description: &'static str,
+}
+
+const fn real(unit: &'static str) -> Type {
+    Type::Real { unit, min: None, max: None }
+}
+
+impl Variable {
+    /// A continuous Real input with start value 0.
+    pub const fn input(name: &'static str, vr: u32, unit: &'static str, description: &'static str) -> Self {
+        Self {
+            name,
+            vr,
+            ty: real(unit),
+            causality: Causality::Input,
+            variability: Variability::Continuous,
+            initial: None,
+            start: Some(Start::Real(0.0)),
+            description,
+        }
+    }
+    /// A continuous Real output, computed by the model (initial = calculated, no start).
+    pub const fn output(name: &'static str, vr: u32, unit: &'static str, description: &'static str) -> Self {
+        Self {
+            name,
+            vr,
+            ty: real(unit),
+            causality: Causality::Output,
+            variability: Variability::Continuous,
+            initial: None,
+            start: None,
+            description,
+        }
+    }
+    /// A discrete output of another base type (Integer, Boolean or String).
+    pub const fn discrete_output(name: &'static str, vr: u32, ty: Type, description: &'static str) -> Self {
+        Self {
+            name,
+            vr,
+            ty,
+            causality: Causality::Output,
+            variability: Variability::Discrete,
+            initial: None,
+            start: None,
+            description,
+        }
+    }
+    /// A fixed Real parameter (settable before fmi2ExitInitializationMode only).
+    pub const fn parameter(name: &'static str, vr: u32, unit: &'static str, start: f64, description: &'static str) -> Self {
+        Self {
+            name,
+            vr,
+            ty: real(unit),
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            initial: None,
+            start: Some(Start::Real(start)),
+            description,
+        }
+    }
+    /// A fixed parameter of any base type.
+    pub const fn typed_parameter(name: &'static str, vr: u32, ty: Type, start: Start, description: &'static str) -> Self {
+        Self {
+            name,
+            vr,
+            ty,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            initial: None,
+            start: Some(start),
+            description,
+        }
+    }
+    /// Make a parameter tunable (settable at communication points).
+    pub const fn tunable(mut self) -> Self {
+        self.variability = Variability::Tunable;
+        self
+    }
+    /// Make an input or output discrete.
+    pub const fn discrete(mut self) -> Self {
+        self.variability = Variability::Discrete;
+        self
+    }
+    /// Lower bound of a Real or Integer (checked by every setter, written to the XML).
+    pub const fn min(mut self, v: f64) -> Self {
+        self.ty = match self.ty {
+            Type::Real { unit, max, .. } => Type::Real { unit, min: Some(v), max },
+            Type::Integer { max, .. } => Type::Integer { min: Some(v as i32), max },
+            t => t,
+        };
+        self
+    }
+    /// Upper bound of a Real or Integer.
+    pub const fn max(mut self, v: f64) -> Self {
+        self.ty = match self.ty {
+            Type::Real { unit, min, .. } => Type::Real { unit, min, max: Some(v) },
+            Type::Integer { min, .. } => Type::Integer { min, max: Some(v as i32) },
+            t => t,
+        };
+        self
+    }
+
+    /// The effective `initial` (explicit, or the spec's default for the combination).
+    pub fn effective_initial(&self) -> Option<Initial> {
+        if self.initial.is_some() {
+            return self.initial;
+        }
+        match (self.causality, self.variability) {
+            (Causality::Input, _) | (Causality::Independent, _) => None,
+            (_, Variability::Constant) => Some(Initial::Exact),
+            (Causality::Parameter, _) => Some(Initial::Exact),
+            (Causality::CalculatedParameter, _) => Some(Initial::Calculated),
+            (Causality::Output, _) | (Causality::Local, _) => Some(Initial::Calculated),
+        }
+    }
+}
+
+/// The model-level facts written into modelDescription.xml.
+#[derive(Clone, Copy, Debug)]
+pub struct ModelInfo {
+    pub model_identifier: &'static str,
+    pub model_name: &'static str,
+    pub description: &'static str,
+    pub author: &'static str,
+    pub version: &'static str,
+    /// Log categories beyond the five standard ones (name, description).
+    pub extra_log_categories: &'static [(&'static str, &'static str)],
+    pub default_start: f64,
+    pub default_stop: f64,
+    pub default_step: f64,
+}
+
+/// A model error: the message becomes the log line, the call returns fmi2Error.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelError(pub String);
+
+impl<T: Into<String>> From<T> for ModelError {
+    fn from(s: T) -> Self {
+        ModelError(s.into())
+    }
+}
+
+/// The values of all variables, indexed by value reference (each type in its own array).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Store {
+    pub reals: Vec<f64>,
+    pub integers: Vec<i32>,
+    pub booleans: Vec<bool>,
+    pub strings: Vec<CString>,
+}
+
+impl Store {
+    /// A store holding the start values of `vars` (zero, false or "" where there is none).
+    pub fn from_starts(vars: &[Variable]) -> Self {
+        let n = vars.iter().map(|v| v.vr as usize + 1).max().unwrap_or(0);
+        let mut s = Store {
+            reals: vec![0.0; n],
+            integers: vec![0; n],
+            booleans: vec![false; n],
+            strings: vec![CString::default(); n],
+        };
+        for v in vars {
+            let i = v.vr as usize;
+            match v.start {
+                Some(Start::Real(x)) => s.reals[i] = x,
+                Some(Start::Integer(x)) => s.integers[i] = x,
+                Some(Start::Boolean(x)) => s.booleans[i] = x,
+                Some(Start::String(x)) => s.strings[i] = CString::new(x).unwrap_or_default(),
+                None => {}
+            }
+        }
+        s
+    }
+    #[inline]
+    pub fn real(&self, vr: impl Into<u32>) -> f64 {
+        self.reals[vr.into() as usize]
+    }
+    #[inline]
+    pub fn set_real(&mut self, vr: impl Into<u32>, x: f64) {
+        self.reals[vr.into() as usize] = x;
+    }
+    #[inline]
+    pub fn integer(&self, vr: impl Into<u32>) -> i32 {
+        self.integers[vr.into() as usize]
+    }
+    #[inline]
+    pub fn set_integer(&mut self, vr: impl Into<u32>, x: i32) {
+        self.integers[vr.into() as usize] = x;
+    }
+    #[inline]
+    pub fn boolean(&self, vr: impl Into<u32>) -> bool {
+        self.booleans[vr.into() as usize]
+    }
+    #[inline]
+    pub fn set_boolean(&mut self, vr: impl Into<u32>, x: bool) {
+        self.booleans[vr.into() as usize] = x;
+    }
+    pub fn string(&self, vr: impl Into<u32>) -> &str {
+        self.strings[vr.into() as usize].to_str().unwrap_or("")
+    }
+    /// Writes a string output (allocates: not for the step path).
+    pub fn set_string(&mut self, vr: impl Into<u32>, x: &str) {
+        self.strings[vr.into() as usize] = CString::new(x.replace('\0', "")).unwrap_or_default();
+    }
+}
+
+/// A co-simulation model. The runtime calls these, never with raw pointers.
+pub trait Model: Clone + Send + Serialize + for<'de> Deserialize<'de> + 'static {
+    fn info() -> &'static ModelInfo;
+    fn variables() -> &'static [Variable];
+    /// A model as after fmi2Instantiate (fmi2Reset builds a new one).
+    fn new() -> Self;
+    /// Computes everything derived from parameters and the current inputs, including the initial
+    /// outputs. Called by fmi2ExitInitializationMode and, during initialization mode, before a
+    /// getter reads values that a setter may have changed. Must be idempotent.
+    /// `t` is the start time of fmi2SetupExperiment.
+    fn initialize(&mut self, io: &mut Store, t: f64, log: &mut Log) -> Result<(), ModelError>;
+    /// Advances from `t` to `t + h`. Inputs and tunable parameters are read from `io`; outputs
+    /// are written to it. Must not allocate.
+    fn do_step(&mut self, io: &mut Store, t: f64, h: f64, log: &mut Log) -> Result<(), ModelError>;
+    /// Checks a deserialized model for consistency (the runtime already checked the bytes).
+    fn validate(&self) -> Result<(), ModelError> {
+        Ok(())
+    }
+}

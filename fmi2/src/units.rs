@@ -1,0 +1,28 @@
+//! SI units known to the XML writer: name -> exponents of (kg, m, s, rad).
+//! A unit a model uses must be listed here, so UnitDefinitions always declares it.
+
+pub const UNITS: &[(&str, [i8; 4])] = &[
+    ("1", [0, 0, 0, 0]),
+    ("s", [0, 0, 1, 0]),
+    ("m", [0, 1, 0, 0]),
+    ("m/s", [0, 1, -1, 0]),
+    ("m/s2", [0, 1, -2, 0]),
+    ("kg", [1, 0, 0, 0]),
+    ("kg.m2", [1, 2, 0, 0]),
+    ("rad", [0, 0, 0, 1]),
+    ("rad/s", [0, 0, -1, 1]),
+    ("rad/s2", [0, 0, -2, 1]),
+    ("1/s", [0, 0, -1, 0]),
+    ("1/s2", [0, 0, -2, 0]),
+    ("1/s3", [0, 0, -3, 0]),
+    ("N", [1, 1, -2, 0]),
+    ("N.m", [1, 2, -2, 0]),
+    ("N.s2", [1, 1, 0, 0]),
+    ("N.m.s2", [1, 2, 0, 0]),
+    ("N.m.s", [1, 2, -1, 0]),
+    ("N.s/m", [1, 0, -1, 0]),
+];
+
+pub fn exponents(name: &str) -> Option<[i8; 4]> {
+    UNITS.iter().find(|(n, _)| *n == name).map(|(_, e)| *e)
+}

@@ -1,0 +1,280 @@
+//! modelDescription.xml, written from the model's variable table with quick-xml.
+//!
+//! Element order follows the FMI 2.0 schema (fmi2ModelDescription.xsd): CoSimulation,
+//! UnitDefinitions, LogCategories, DefaultExperiment, ModelVariables, ModelStructure. The output
+//! is deterministic (no generation date), so the committed copies can be compared byte for byte.
+
+use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
+use quick_xml::Writer;
+
+use crate::logging::STANDARD_CATEGORIES;
+use crate::model::{Causality, Initial, Model, Start, Type, Variability};
+use crate::units;
+
+fn g(x: f64) -> String {
+    // Shortest text that reads back to the same f64.
+    format!("{x:?}").trim_end_matches(".0").to_string()
+}
+
+fn causality(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+        Causality::Independent => "independent",
+    }
+}
+
+fn variability(v: Variability) -> &'static str {
+    match v {
+        Variability::Constant => "constant",
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+/// Checks the table against the spec's legal combinations (section 2.2.7); Err names the variable.
+pub fn check_table<M: Model>() -> Result<(), String> {
+    let vars = M::variables();
+    let mut names = std::collections::HashSet::new();
+    for v in vars {
+        if !names.insert(v.name) {
+            return Err(format!("variable name {} is used twice", v.name));
+        }
+        if v.description.is_empty() {
+            return Err(format!("variable {} has no description", v.name));
+        }
+        if let Type::Real { unit, .. } = v.ty {
+            if units::exponents(unit).is_none() {
+                return Err(format!("variable {} has unit {unit:?}, which fmi2::units does not define", v.name));
+            }
+        }
+        if v.variability == Variability::Continuous && !matches!(v.ty, Type::Real { .. }) {
+            return Err(format!("variable {} is continuous but not Real", v.name));
+        }
+        let needs_start = matches!(v.effective_initial(), Some(Initial::Exact | Initial::Approx)) || v.causality == Causality::Input;
+        if needs_start != v.start.is_some() {
+            return Err(format!("variable {}: start value {} (causality {:?}, initial {:?})", v.name, if needs_start { "required" } else { "forbidden" }, v.causality, v.effective_initial()));
+        }
+        let ok = match v.causality {
+            Causality::Parameter => matches!(v.variability, Variability::Fixed | Variability::Tunable),
+            Causality::Input | Causality::Output => matches!(v.variability, Variability::Discrete | Variability::Continuous) || (v.causality == Causality::Output && v.variability == Variability::Constant),
+            _ => true,
+        };
+        if !ok {
+            return Err(format!("variable {}: causality {:?} with variability {:?} is not allowed", v.name, v.causality, v.variability));
+        }
+        let start_ty_ok = match (v.start, v.ty) {
+            (None, _) => true,
+            (Some(Start::Real(_)), Type::Real { .. }) | (Some(Start::Integer(_)), Type::Integer { .. }) | (Some(Start::Boolean(_)), Type::Boolean) | (Some(Start::String(_)), Type::String) => true,
+            _ => false,
+        };
+        if !start_ty_ok {
+            return Err(format!("variable {}: start value of the wrong type", v.name));
+        }
+    }
+    Ok(())
+}
+
+/// The modelDescription.xml text of model `M`.
+pub fn model_description<M: Model>() -> String {
+    check_table::<M>().expect("the variable table breaks an FMI 2.0 rule");
+    let info = M::info();
+    let vars = M::variables();
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    let ev = |w: &mut Writer<Vec<u8>>, e: Event| w.write_event(e).expect("writing to a Vec cannot fail");
+
+    ev(&mut w, Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
+    let guid = crate::guid_of::<M>();
+    let root = BytesStart::new("fmiModelDescription").with_attributes([
+        ("fmiVersion", "2.0"),
+        ("modelName", info.model_name),
+        ("guid", guid.as_str()),
+        ("description", info.description),
+        ("author", info.author),
+        ("version", info.version),
+        ("generationTool", "quadftc fmi2-cs"),
+        ("variableNamingConvention", "flat"),
+    ]);
+    ev(&mut w, Event::Start(root));
+
+    ev(&mut w, Event::Empty(BytesStart::new("CoSimulation").with_attributes([
+        ("modelIdentifier", info.model_identifier),
+        ("needsExecutionTool", "false"),
+        ("canHandleVariableCommunicationStepSize", "true"),
+        ("canInterpolateInputs", "false"),
+        ("maxOutputDerivativeOrder", "0"),
+        ("canRunAsynchronuously", "false"),
+        ("canBeInstantiatedOnlyOncePerProcess", "false"),
+        ("canNotUseMemoryManagementFunctions", "true"),
+        ("canGetAndSetFMUstate", "true"),
+        ("canSerializeFMUstate", "true"),
+        ("providesDirectionalDerivative", "false"),
+    ])));
+
+    // UnitDefinitions: the units used, in the order of fmi2::units.
+    let used: Vec<&(&str, [i8; 4])> = units::UNITS
+        .iter()
+        .filter(|(n, _)| vars.iter().any(|v| matches!(v.ty, Type::Real { unit, .. } if unit == *n)))
+        .collect();
+    if !used.is_empty() {
+        ev(&mut w, Event::Start(BytesStart::new("UnitDefinitions")));
+        for (name, e) in used {
+            ev(&mut w, Event::Start(BytesStart::new("Unit").with_attributes([("name", *name)])));
+            let mut base = BytesStart::new("BaseUnit");
+            for (k, x) in ["kg", "m", "s", "rad"].iter().zip(e) {
+                if *x != 0 {
+                    base.push_attribute((*k, x.to_string().as_str()));
+                }
+            }
+            ev(&mut w, Event::Empty(base));
+            ev(&mut w, Event::End(BytesEnd::new("Unit")));
+        }
+        ev(&mut w, Event::End(BytesEnd::new("UnitDefinitions")));
+    }
+
+    ev(&mut w, Event::Start(BytesStart::new("LogCategories")));
+    for (name, desc) in STANDARD_CATEGORIES.iter().chain(info.extra_log_categories) {
+        ev(&mut w, Event::Empty(BytesStart::new("Category").with_attributes([("name", *name), ("description", *desc)])));
+    }
+    ev(&mut w, Event::End(BytesEnd::new("LogCategories")));
+
+    ev(&mut w, Event::Empty(BytesStart::new("DefaultExperiment").with_attributes([
+        ("startTime", g(info.default_start).as_str()),
+        ("stopTime", g(info.default_stop).as_str()),
+        ("stepSize", g(info.default_step).as_str()),
+    ])));
+
+    ev(&mut w, Event::Start(BytesStart::new("ModelVariables")));
+    for (i, v) in vars.iter().enumerate() {
+        ev(&mut w, Event::Comment(BytesText::from_escaped(format!(" index {} ", i + 1))));
+        let mut sv = BytesStart::new("ScalarVariable");
+        sv.push_attribute(("name", v.name));
+        sv.push_attribute(("valueReference", v.vr.to_string().as_str()));
+        sv.push_attribute(("description", v.description));
+        sv.push_attribute(("causality", causality(v.causality)));
+        sv.push_attribute(("variability", variability(v.variability)));
+        if let Some(init) = v.initial {
+            sv.push_attribute(("initial", match init {
+                Initial::Exact => "exact",
+                Initial::Approx => "approx",
+                Initial::Calculated => "calculated",
+            }));
+        }
+        ev(&mut w, Event::Start(sv));
+        let mut t = BytesStart::new(v.ty.name());
+        match v.ty {
+            Type::Real { unit, min, max } => {
+                t.push_attribute(("unit", unit));
+                if let Some(m) = min {
+                    t.push_attribute(("min", g(m).as_str()));
+                }
+                if let Some(m) = max {
+                    t.push_attribute(("max", g(m).as_str()));
+                }
+            }
+            Type::Integer { min, max } => {
+                if let Some(m) = min {
+                    t.push_attribute(("min", m.to_string().as_str()));
+                }
+                if let Some(m) = max {
+                    t.push_attribute(("max", m.to_string().as_str()));
+                }
+            }
+            _ => {}
+        }
+        match v.start {
+            Some(Start::Real(x)) => t.push_attribute(("start", g(x).as_str())),
+            Some(Start::Integer(x)) => t.push_attribute(("start", x.to_string().as_str())),
+            Some(Start::Boolean(x)) => t.push_attribute(("start", if x { "true" } else { "false" })),
+            Some(Start::String(x)) => t.push_attribute(("start", x)),
+            None => {}
+        }
+        ev(&mut w, Event::Empty(t));
+        ev(&mut w, Event::End(BytesEnd::new("ScalarVariable")));
+    }
+    ev(&mut w, Event::End(BytesEnd::new("ModelVariables")));
+
+    // ModelStructure: every output; InitialUnknowns = outputs with initial approx/calculated and
+    // all calculated parameters, sorted by index (no Derivatives: this is CS only).
+    let index = |pred: &dyn Fn(&crate::Variable) -> bool| -> Vec<usize> { vars.iter().enumerate().filter(|(_, v)| pred(v)).map(|(i, _)| i + 1).collect() };
+    let outputs = index(&|v| v.causality == Causality::Output);
+    let initial_unknowns = index(&|v| {
+        (v.causality == Causality::Output && matches!(v.effective_initial(), Some(Initial::Approx | Initial::Calculated))) || v.causality == Causality::CalculatedParameter
+    });
+    ev(&mut w, Event::Start(BytesStart::new("ModelStructure")));
+    if !outputs.is_empty() {
+        ev(&mut w, Event::Start(BytesStart::new("Outputs")));
+        for i in &outputs {
+            // Outputs come from fmi2DoStep, never straight from an input: no direct feedthrough.
+            ev(&mut w, Event::Empty(BytesStart::new("Unknown").with_attributes([("index", i.to_string().as_str()), ("dependencies", "")])));
+        }
+        ev(&mut w, Event::End(BytesEnd::new("Outputs")));
+    }
+    if !initial_unknowns.is_empty() {
+        ev(&mut w, Event::Start(BytesStart::new("InitialUnknowns")));
+        for i in &initial_unknowns {
+            // No dependencies attribute: the initial values depend on all inputs and parameters.
+            ev(&mut w, Event::Empty(BytesStart::new("Unknown").with_attributes([("index", i.to_string().as_str())])));
+        }
+        ev(&mut w, Event::End(BytesEnd::new("InitialUnknowns")));
+    }
+    ev(&mut w, Event::End(BytesEnd::new("ModelStructure")));
+    ev(&mut w, Event::End(BytesEnd::new("fmiModelDescription")));
+    let mut s = String::from_utf8(w.into_inner()).expect("UTF-8");
+    s.push('\n');
+    s
+}
+
+fn esc(s: &str) -> String {
+    quick_xml::escape::escape(s).into_owned()
+}
+
+/// documentation/index.html: the model's description and a table of every variable.
+pub fn documentation_html<M: Model>(extra_html: &str) -> String {
+    let info = M::info();
+    let mut rows = String::new();
+    for v in M::variables() {
+        let (unit, range) = match v.ty {
+            Type::Real { unit, min, max } => (unit.to_string(), format!("{} .. {}", min.map(g).unwrap_or_default(), max.map(g).unwrap_or_default())),
+            Type::Integer { min, max } => (String::new(), format!("{} .. {}", min.map(|m| m.to_string()).unwrap_or_default(), max.map(|m| m.to_string()).unwrap_or_default())),
+            _ => (String::new(), String::new()),
+        };
+        let start = match v.start {
+            Some(Start::Real(x)) => g(x),
+            Some(Start::Integer(x)) => x.to_string(),
+            Some(Start::Boolean(x)) => x.to_string(),
+            Some(Start::String(x)) => format!("\"{}\"", esc(x)),
+            None => String::new(),
+        };
+        let range = if range.trim() == ".." { String::new() } else { format!(" [{range}]") };
+        rows.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            esc(v.name), v.vr, v.ty.name(), causality(v.causality), variability(v.variability), esc(&unit), esc(&format!("{start}{range}")), esc(v.description)
+        ));
+    }
+    format!(
+        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{id}</title>\n<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}td,th{{border-bottom:1px solid #ccc;padding:2px 6px;text-align:left}}</style></head>\n<body><h1>{name}</h1>\n<p>{desc}</p>\n<p>FMI 2.0 Co-Simulation, modelIdentifier <code>{id}</code>, GUID <code>{guid}</code>. Default experiment: {start} s to {stop} s, step {step} s.</p>\n{extra}\n<h2>Variables</h2>\n<table><tr><th>name</th><th>vr</th><th>type</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>\n{rows}</table>\n</body></html>\n",
+        id = esc(info.model_identifier),
+        name = esc(info.model_name),
+        desc = esc(info.description),
+        guid = crate::guid_of::<M>(),
+        start = g(info.default_start),
+        stop = g(info.default_stop),
+        step = g(info.default_step),
+        extra = extra_html,
+    )
+}
+
+/// Writes `<dir>/<modelIdentifier>/modelDescription.xml` and `documentation/index.html`, the
+/// files `cargo xtask fmu` zips next to the binary.
+pub fn write_stage<M: Model>(dir: &std::path::Path, extra_html: &str) -> std::io::Result<()> {
+    let d = dir.join(M::info().model_identifier);
+    std::fs::create_dir_all(d.join("documentation"))?;
+    std::fs::write(d.join("modelDescription.xml"), model_description::<M>())?;
+    std::fs::write(d.join("documentation/index.html"), documentation_html::<M>(extra_html))
+}

@@ -1,0 +1,366 @@
+//! The quadcopter plant: the paper's model (eq. 1) and a rigid-body model, rotors with limits,
+//! faults and an optional motor lag, ground contact, and fixed-step RK4. No FMI types here:
+//! `fmu` binds this to the fmi2-cs runtime.
+//!
+//! Frames and conventions (../shared/DESIGN.md): z up, ZYX Euler angles, rotor 1 at +x,
+//! 2 at -y, 3 at -x, 4 at +y; rotors 1 and 3 spin about -z (reaction torque +z).
+
+pub mod fmu;
+pub mod rotors;
+
+use nalgebra::{Matrix3, Quaternion, SVector, UnitQuaternion, Vector3, Vector4};
+use serde::{Deserialize, Serialize};
+
+pub use rotors::Rotors;
+
+/// Vehicle parameters (paper/EQUATIONS.md, "Vehicle parameters").
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Vehicle {
+    pub m: f64,
+    pub l: f64,
+    pub ix: f64,
+    pub iy: f64,
+    pub iz: f64,
+    pub b: f64,
+    pub d: f64,
+    pub j_m: f64,
+    /// Rotational drag K1, K2, K3 [N m s]
+    pub k_rot: Vector3<f64>,
+    /// Translational drag K4, K5, K6 [N s/m]
+    pub k_tr: Vector3<f64>,
+    pub g: f64,
+}
+
+impl Default for Vehicle {
+    fn default() -> Self {
+        Vehicle {
+            m: 0.65,
+            l: 0.23,
+            ix: 7.5e-3,
+            iy: 7.5e-3,
+            iz: 1.3e-2,
+            b: 3.13e-5,
+            d: 7.5e-7,
+            j_m: 6.0e-5,
+            k_rot: Vector3::repeat(0.012),
+            k_tr: Vector3::repeat(0.01),
+            g: 9.81,
+        }
+    }
+}
+
+impl Vehicle {
+    pub fn hover_thrust(&self) -> f64 {
+        self.m * self.g / 4.0
+    }
+    pub fn inertia(&self) -> Vector3<f64> {
+        Vector3::new(self.ix, self.iy, self.iz)
+    }
+    /// Eq. (2): (U_T, U_phi, U_theta, U_psi) from the rotor thrusts.
+    pub fn wrench(&self, f: &Vector4<f64>) -> Vector4<f64> {
+        Vector4::new(
+            f.sum(),
+            self.l * (f[3] - f[1]),
+            self.l * (f[2] - f[0]),
+            self.d / self.b * (f[0] - f[1] + f[2] - f[3]),
+        )
+    }
+    /// Residual rotor speed Omega = w2 + w4 - w1 - w3, with w_i = sign(F_i) sqrt(|F_i| / b)
+    /// (EQUATIONS.md: the paper's printed pairing does not match counter-rotating rotors).
+    pub fn omega_r(&self, f: &Vector4<f64>) -> f64 {
+        let w = f.map(|fi| fi.signum() * (fi.abs() / self.b).sqrt());
+        w[1] + w[3] - w[0] - w[2]
+    }
+}
+
+/// Which equations of motion.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ModelKind {
+    /// Eq. (1) with the restored signs: Euler-angle rates treated as body rates.
+    Paper,
+    /// Rigid body: unit quaternion, body rates, I w' = tau - w x (I w + J_m Omega e3) - K w.
+    RigidBody,
+}
+
+/// What the sensors see (before noise): the controller's inputs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Outputs {
+    pub pos: Vector3<f64>,
+    pub vel: Vector3<f64>,
+    /// phi, theta, psi (psi continuous: it grows without wrapping when the vehicle spins)
+    pub euler: Vector3<f64>,
+    pub euler_rates: Vector3<f64>,
+    /// Body rates p, q, r
+    pub body_rates: Vector3<f64>,
+}
+
+/// The dynamic state of either model.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Dynamics {
+    /// [x y z phi theta psi x' y' z' phi' theta' psi']
+    Paper(SVector<f64, 12>),
+    /// [x y z vx vy vz qw qx qy qz p q r] with the quaternion rotating body to world; and the
+    /// continuous (unwrapped) yaw of the last sub-step.
+    RigidBody(SVector<f64, 13>, f64),
+}
+
+fn euler_rates_from_body(e: &Vector3<f64>, w: &Vector3<f64>) -> Vector3<f64> {
+    let (sp, cp) = e[0].sin_cos();
+    let (st, ct) = e[1].sin_cos();
+    let a = w[1] * sp + w[2] * cp;
+    Vector3::new(w[0] + a * st / ct, w[1] * cp - w[2] * sp, a / ct)
+}
+
+/// Body rates from ZYX Euler angles and their rates (the kinematic relation).
+pub fn body_from_euler_rates(e: &Vector3<f64>, de: &Vector3<f64>) -> Vector3<f64> {
+    let (sp, cp) = e[0].sin_cos();
+    let (st, ct) = e[1].sin_cos();
+    Vector3::new(de[0] - st * de[2], cp * de[1] + sp * ct * de[2], -sp * de[1] + cp * ct * de[2])
+}
+
+/// The rotation body -> world of ZYX Euler angles; its third column is the thrust direction.
+pub fn rotation_zyx(e: &Vector3<f64>) -> Matrix3<f64> {
+    *UnitQuaternion::from_euler_angles(e[0], e[1], e[2]).to_rotation_matrix().matrix()
+}
+
+fn quat(x: &SVector<f64, 13>) -> UnitQuaternion<f64> {
+    UnitQuaternion::new_unchecked(Quaternion::new(x[6], x[7], x[8], x[9]))
+}
+
+/// Nearest angle to `prev` that equals `a` modulo 2 pi.
+fn unwrap_near(a: f64, prev: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    a + tau * ((prev - a) / tau).round()
+}
+
+impl Dynamics {
+    /// At rest at `pos` with yaw `psi`.
+    pub fn at_rest(kind: ModelKind, pos: Vector3<f64>, psi: f64) -> Self {
+        match kind {
+            ModelKind::Paper => {
+                let mut x = SVector::<f64, 12>::zeros();
+                x.fixed_rows_mut::<3>(0).copy_from(&pos);
+                x[5] = psi;
+                Dynamics::Paper(x)
+            }
+            ModelKind::RigidBody => {
+                let mut x = SVector::<f64, 13>::zeros();
+                x.fixed_rows_mut::<3>(0).copy_from(&pos);
+                let q = UnitQuaternion::from_euler_angles(0.0, 0.0, psi);
+                x[6] = q.w;
+                x[7] = q.i;
+                x[8] = q.j;
+                x[9] = q.k;
+                Dynamics::RigidBody(x, psi)
+            }
+        }
+    }
+
+    pub fn outputs(&self) -> Outputs {
+        match self {
+            Dynamics::Paper(x) => {
+                let euler = Vector3::new(x[3], x[4], x[5]);
+                let euler_rates = Vector3::new(x[9], x[10], x[11]);
+                Outputs {
+                    pos: Vector3::new(x[0], x[1], x[2]),
+                    vel: Vector3::new(x[6], x[7], x[8]),
+                    euler,
+                    euler_rates,
+                    body_rates: body_from_euler_rates(&euler, &euler_rates),
+                }
+            }
+            Dynamics::RigidBody(x, psi_c) => {
+                let (phi, theta, psi) = quat(x).euler_angles();
+                let euler = Vector3::new(phi, theta, unwrap_near(psi, *psi_c));
+                let w = Vector3::new(x[10], x[11], x[12]);
+                Outputs {
+                    pos: Vector3::new(x[0], x[1], x[2]),
+                    vel: Vector3::new(x[3], x[4], x[5]),
+                    euler,
+                    euler_rates: euler_rates_from_body(&euler, &w),
+                    body_rates: w,
+                }
+            }
+        }
+    }
+
+    /// The world-frame direction of the thrust axis (body z).
+    pub fn thrust_axis(&self) -> Vector3<f64> {
+        match self {
+            Dynamics::Paper(x) => rotation_zyx(&Vector3::new(x[3], x[4], x[5])).column(2).into(),
+            Dynamics::RigidBody(x, _) => quat(x) * Vector3::z(),
+        }
+    }
+
+    /// One RK4 step of length `h` with the rotor thrusts `f` held.
+    pub fn rk4(&mut self, v: &Vehicle, f: &Vector4<f64>, h: f64) {
+        let u = v.wrench(f);
+        let om = v.omega_r(f);
+        match self {
+            Dynamics::Paper(x) => *x = rk4(|s| paper_rhs(v, &u, om, s), x, h),
+            Dynamics::RigidBody(x, psi_c) => {
+                *x = rk4(|s| rigid_rhs(v, &u, om, s), x, h);
+                let n = (x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9]).sqrt();
+                for i in 6..10 {
+                    x[i] /= n;
+                }
+                *psi_c = unwrap_near(quat(x).euler_angles().2, *psi_c);
+            }
+        }
+    }
+
+    pub fn pos(&self) -> Vector3<f64> {
+        match self {
+            Dynamics::Paper(x) => Vector3::new(x[0], x[1], x[2]),
+            Dynamics::RigidBody(x, _) => Vector3::new(x[0], x[1], x[2]),
+        }
+    }
+
+    /// Ground contact: puts the vehicle on z = 0 at rest (attitude kept, rates zeroed).
+    fn land(&mut self) {
+        match self {
+            Dynamics::Paper(x) => {
+                x[2] = 0.0;
+                for i in 6..12 {
+                    x[i] = 0.0;
+                }
+            }
+            Dynamics::RigidBody(x, _) => {
+                x[2] = 0.0;
+                for i in [3, 4, 5, 10, 11, 12] {
+                    x[i] = 0.0;
+                }
+            }
+        }
+    }
+}
+
+fn rk4<const N: usize>(f: impl Fn(&SVector<f64, N>) -> SVector<f64, N>, x: &SVector<f64, N>, h: f64) -> SVector<f64, N> {
+    let k1 = f(x);
+    let k2 = f(&(x + k1 * (h / 2.0)));
+    let k3 = f(&(x + k2 * (h / 2.0)));
+    let k4 = f(&(x + k3 * h));
+    x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
+}
+
+/// Eq. (1) with the signs of EQUATIONS.md (including the corrected y equation).
+fn paper_rhs(v: &Vehicle, u: &Vector4<f64>, om: f64, s: &SVector<f64, 12>) -> SVector<f64, 12> {
+    let (phi, theta, psi) = (s[3], s[4], s[5]);
+    let (dphi, dtheta, dpsi) = (s[9], s[10], s[11]);
+    let (sp, cp) = phi.sin_cos();
+    let (st, ct) = theta.sin_cos();
+    let (ss, cs) = psi.sin_cos();
+    let ut = u[0];
+    let mut d = SVector::<f64, 12>::zeros();
+    d[0] = s[6];
+    d[1] = s[7];
+    d[2] = s[8];
+    d[3] = dphi;
+    d[4] = dtheta;
+    d[5] = dpsi;
+    d[6] = (ut * (cp * st * cs + sp * ss) - v.k_tr[0] * s[6]) / v.m;
+    d[7] = (ut * (cp * st * ss - sp * cs) - v.k_tr[1] * s[7]) / v.m;
+    d[8] = -v.g + (ut * cp * ct - v.k_tr[2] * s[8]) / v.m;
+    d[9] = (u[1] + (v.iy - v.iz) * dtheta * dpsi - v.j_m * dtheta * om - v.k_rot[0] * dphi) / v.ix;
+    d[10] = (u[2] + (v.iz - v.ix) * dphi * dpsi + v.j_m * dphi * om - v.k_rot[1] * dtheta) / v.iy;
+    d[11] = (u[3] + (v.ix - v.iy) * dphi * dtheta - v.k_rot[2] * dpsi) / v.iz;
+    d
+}
+
+/// Rigid body: world-frame translation with the drag of eq. (1); body-frame rotation
+/// I w' = tau - w x (I w + J_m Omega e3) - K_rot w; q' = q (0, w) / 2.
+fn rigid_rhs(v: &Vehicle, u: &Vector4<f64>, om: f64, s: &SVector<f64, 13>) -> SVector<f64, 13> {
+    let q = Quaternion::new(s[6], s[7], s[8], s[9]);
+    let w = Vector3::new(s[10], s[11], s[12]);
+    let vel = Vector3::new(s[3], s[4], s[5]);
+    // Thrust axis R e3 from the (not exactly unit inside RK4 stages) quaternion, normalised.
+    let uq = UnitQuaternion::from_quaternion(q);
+    let acc = (uq * Vector3::z()) * (u[0] / v.m) - vel.component_mul(&v.k_tr) / v.m - Vector3::z() * v.g;
+    let inertia = v.inertia();
+    let h = inertia.component_mul(&w) + Vector3::z() * (v.j_m * om);
+    let tau = Vector3::new(u[1], u[2], u[3]);
+    let dw = (tau - w.cross(&h) - v.k_rot.component_mul(&w)).component_div(&inertia);
+    let dq = q * Quaternion::new(0.0, w[0], w[1], w[2]) * 0.5;
+    let mut d = SVector::<f64, 13>::zeros();
+    d.fixed_rows_mut::<3>(0).copy_from(&vel);
+    d.fixed_rows_mut::<3>(3).copy_from(&acc);
+    d[6] = dq.w;
+    d[7] = dq.i;
+    d[8] = dq.j;
+    d[9] = dq.k;
+    d.fixed_rows_mut::<3>(10).copy_from(&dw);
+    d
+}
+
+/// Ground contact parameters and what it reports.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Ground {
+    pub enabled: bool,
+    /// A touchdown faster than this [m/s] is a crash.
+    pub crash_speed: f64,
+    pub on_ground: bool,
+    /// Vertical speed at the last touchdown [m/s].
+    pub impact_speed: f64,
+    pub crashed: bool,
+}
+
+/// Tilt above which a touchdown is a crash (60 degrees).
+pub const CRASH_TILT: f64 = std::f64::consts::FRAC_PI_3;
+
+/// The whole vehicle: dynamics, rotors and ground.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Quad {
+    pub vehicle: Vehicle,
+    pub dyn_: Dynamics,
+    pub rotors: Rotors,
+    pub ground: Ground,
+}
+
+/// What a sub-step of the ground model decided (for the log).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Contact {
+    None,
+    Touchdown { speed: f64, crashed: bool },
+}
+
+impl Quad {
+    pub fn new(vehicle: Vehicle, kind: ModelKind, pos: Vector3<f64>, psi: f64, rotors: Rotors, ground: bool, crash_speed: f64) -> Self {
+        let on_ground = ground && pos[2] <= 0.0;
+        Quad {
+            vehicle,
+            dyn_: Dynamics::at_rest(kind, Vector3::new(pos[0], pos[1], if ground { pos[2].max(0.0) } else { pos[2] }), psi),
+            rotors,
+            ground: Ground { enabled: ground, crash_speed, on_ground, impact_speed: 0.0, crashed: false },
+        }
+    }
+
+    /// One sub-step of length `h`: rotors (with the commands and losses held), RK4, ground.
+    pub fn substep(&mut self, cmd: &Vector4<f64>, loss: &Vector4<f64>, offset: &Vector4<f64>, h: f64) -> Contact {
+        let f = self.rotors.produce(cmd, loss, offset, h);
+        let v = self.vehicle;
+        if self.ground.enabled && self.ground.on_ground {
+            // Resting on the ground: it lifts off only when thrust beats weight.
+            let lift = f.sum() * self.dyn_.thrust_axis()[2];
+            if lift <= v.m * v.g {
+                return Contact::None;
+            }
+            self.ground.on_ground = false;
+        }
+        self.dyn_.rk4(&v, &f, h);
+        if self.ground.enabled && self.dyn_.pos()[2] < 0.0 {
+            let o = self.dyn_.outputs();
+            let speed = (-o.vel[2]).max(0.0);
+            let tilt = self.dyn_.thrust_axis()[2].clamp(-1.0, 1.0).acos();
+            let crashed = speed > self.ground.crash_speed || tilt > CRASH_TILT;
+            self.dyn_.land();
+            self.ground.on_ground = true;
+            self.ground.impact_speed = speed;
+            self.ground.crashed |= crashed;
+            return Contact::Touchdown { speed, crashed };
+        }
+        Contact::None
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,266 @@
+//! Physics tests of the plant (issue: the plant FMU). FMU-level tests live in tests/ (fmpy).
+
+use super::*;
+use crate::fmu::{Plant, V, VARIABLES};
+use fmi2_cs::{logging::Logger, Log, Model, Store};
+use nalgebra::{Vector3, Vector4};
+
+fn hover(v: &Vehicle) -> Vector4<f64> {
+    Vector4::repeat(v.hover_thrust())
+}
+
+fn quad(kind: ModelKind, z0: f64, ground: bool) -> Quad {
+    Quad::new(Vehicle::default(), kind, Vector3::new(0.0, 0.0, z0), 0.0, Rotors::new(1e9, true, 0.0), ground, 1.0)
+}
+
+fn run(q: &mut Quad, cmd: &Vector4<f64>, t: f64, h: f64) {
+    let n = (t / h).round() as usize;
+    for _ in 0..n {
+        q.substep(cmd, &Vector4::zeros(), &Vector4::zeros(), h);
+    }
+}
+
+#[test]
+fn hover_equilibrium_both_models() {
+    for kind in [ModelKind::Paper, ModelKind::RigidBody] {
+        let mut q = quad(kind, 1.0, true);
+        let v = q.vehicle;
+        run(&mut q, &hover(&v), 10.0, 1e-3);
+        let o = q.dyn_.outputs();
+        assert!((o.pos - Vector3::new(0.0, 0.0, 1.0)).norm() < 1e-9, "{kind:?}: {}", o.pos);
+        assert!(o.euler.norm() < 1e-12 && o.vel.norm() < 1e-9, "{kind:?}");
+    }
+}
+
+#[test]
+fn free_fall_with_drag_matches_the_analytic_solution_and_terminal_velocity() {
+    let mut q = quad(ModelKind::RigidBody, 0.0, false);
+    let v = q.vehicle;
+    let (m, k, g) = (v.m, v.k_tr[2], v.g);
+    let tau = m / k;
+    run(&mut q, &Vector4::zeros(), 20.0, 1e-3);
+    let t: f64 = 20.0;
+    let vz = -(m * g / k) * (1.0 - (-t / tau).exp());
+    let z = -(m * g / k) * (t - tau * (1.0 - (-t / tau).exp()));
+    let o = q.dyn_.outputs();
+    assert!((o.vel[2] - vz).abs() < 1e-9 * vz.abs(), "{} vs {vz}", o.vel[2]);
+    assert!((o.pos[2] - z).abs() < 1e-9 * z.abs(), "{} vs {z}", o.pos[2]);
+    // Terminal velocity m g / K6 after many time constants (10 ms steps suffice here).
+    run(&mut q, &Vector4::zeros(), 20.0 * tau, 1e-2);
+    let vt = q.dyn_.outputs().vel[2];
+    assert!((vt + m * g / k).abs() < 1e-6 * m * g / k, "{vt} vs {}", -m * g / k);
+}
+
+fn attitude_pulse(kind: ModelKind, spin: f64, pitch: f64) -> Outputs {
+    let mut q = quad(kind, 1.0, false);
+    let v = q.vehicle;
+    let h = hover(&v);
+    // Spin-up (yaw torque) if asked, then a roll and a small pitch pulse, then coast.
+    let yaw = Vector4::new(1.0, -1.0, 1.0, -1.0) * spin;
+    run(&mut q, &(h + yaw), 0.5, 1e-3);
+    let pulse = Vector4::new(-pitch, -0.014, pitch, 0.014);
+    run(&mut q, &(h + yaw + pulse), 0.075, 1e-3);
+    run(&mut q, &(h + yaw), 0.3, 1e-3);
+    q.dyn_.outputs()
+}
+
+#[test]
+fn models_agree_near_hover_and_disagree_when_spinning() {
+    // A 1-degree roll step: the two models agree.
+    let (a, b) = (attitude_pulse(ModelKind::Paper, 0.0, 0.0), attitude_pulse(ModelKind::RigidBody, 0.0, 0.0));
+    assert!((0.8..1.5).contains(&a.euler[0].to_degrees()), "the pulse gives about a degree of roll: {}", a.euler[0].to_degrees());
+    let d = (a.euler - b.euler).norm().max((a.pos - b.pos).norm());
+    assert!(d < 1e-6, "near hover the models agree: {d:e}");
+    // Roll and pitch together: they differ only at second order (Euler rates vs body rates).
+    let (a, b) = (attitude_pulse(ModelKind::Paper, 0.0, 0.002), attitude_pulse(ModelKind::RigidBody, 0.0, 0.002));
+    let d = (a.euler - b.euler).norm();
+    assert!(d < 1e-4, "{d:e}");
+    let (a, b) = (attitude_pulse(ModelKind::Paper, 0.5, 0.0), attitude_pulse(ModelKind::RigidBody, 0.5, 0.0));
+    assert!(a.euler_rates[2] > 1.0, "spinning: {}", a.euler_rates[2]);
+    let d = (a.euler.xy() - b.euler.xy()).norm();
+    assert!(d > 1e-3, "spinning, the models must differ: {d:e}");
+}
+
+#[test]
+fn rigid_body_conserves_angular_momentum_and_the_quaternion_norm() {
+    let mut v = Vehicle::default();
+    v.k_rot = Vector3::zeros();
+    v.j_m = 0.0;
+    v.iy = 9.0e-3; // an asymmetric body tumbles
+    let mut d = Dynamics::at_rest(ModelKind::RigidBody, Vector3::zeros(), 0.0);
+    if let Dynamics::RigidBody(x, _) = &mut d {
+        x[10] = 1.0;
+        x[11] = 2.0;
+        x[12] = 3.0;
+    }
+    let momentum = |d: &Dynamics| match d {
+        Dynamics::RigidBody(x, _) => {
+            let q = UnitQuaternion::new_unchecked(Quaternion::new(x[6], x[7], x[8], x[9]));
+            let w = Vector3::new(x[10], x[11], x[12]);
+            (q * v.inertia().component_mul(&w), Quaternion::new(x[6], x[7], x[8], x[9]).norm())
+        }
+        _ => unreachable!(),
+    };
+    let (l0, _) = momentum(&d);
+    let no_thrust = Vector4::zeros();
+    for _ in 0..10_000 {
+        d.rk4(&v, &no_thrust, 1e-3);
+        let (_, n) = momentum(&d);
+        assert!((n - 1.0).abs() < 1e-12, "quaternion norm {n}");
+    }
+    let (l1, _) = momentum(&d);
+    assert!((l1 - l0).norm() < 1e-9 * l0.norm(), "{l0} -> {l1}");
+}
+
+#[test]
+fn rk4_is_fourth_order() {
+    let v = Vehicle::default();
+    let f = Vector4::new(1.5, 1.7, 1.4, 1.6);
+    let sim = |h: f64| {
+        let mut d = Dynamics::at_rest(ModelKind::RigidBody, Vector3::zeros(), 0.0);
+        if let Dynamics::RigidBody(x, _) = &mut d {
+            x[10] = 2.0;
+            x[11] = -1.0;
+            x[12] = 5.0;
+        }
+        for _ in 0..(1.0 / h).round() as usize {
+            d.rk4(&v, &f, h);
+        }
+        d.outputs()
+    };
+    let reference = sim(1e-4);
+    let err = |o: Outputs| (o.euler - reference.euler).norm() + (o.pos - reference.pos).norm();
+    let (e1, e2) = (err(sim(0.02)), err(sim(0.01)));
+    let ratio = e1 / e2;
+    assert!((12.0..20.0).contains(&ratio), "halving h divides the error by {ratio} (expected ~16): {e1:e} {e2:e}");
+}
+
+#[test]
+fn limits_never_give_negative_thrust_and_loss_zero_thrust() {
+    let mut q = quad(ModelKind::RigidBody, 1.0, false);
+    q.rotors = Rotors::new(3.985, true, 0.0);
+    for k in 0..1000 {
+        let cmd = Vector4::new(-5.0 + k as f64 * 0.01, 10.0, 1.0, 2.0);
+        q.substep(&cmd, &Vector4::new(0.0, 0.0, 1.0, 0.3), &Vector4::new(0.0, 0.5, 0.0, 0.0), 1e-3);
+        let f = q.rotors.produced;
+        assert!(f.iter().all(|&x| (0.0..=3.985).contains(&x)), "{f}");
+        assert_eq!(f[2], 0.0);
+    }
+}
+
+#[test]
+fn ground_drop_crash_soft_landing_and_rest() {
+    // Dropped from 2 m with the rotors off: a crash at the analytic impact speed.
+    let mut q = quad(ModelKind::RigidBody, 2.0, true);
+    let v = q.vehicle;
+    let mut contact = Contact::None;
+    for _ in 0..2000 {
+        contact = q.substep(&Vector4::zeros(), &Vector4::zeros(), &Vector4::zeros(), 1e-3);
+        if contact != Contact::None {
+            break;
+        }
+    }
+    // Analytic: with tau = m/K6, z(t) = 2 - (m g/K6)(t - tau (1 - e^-t/tau)); solve z = 0.
+    let (m, k, g) = (v.m, v.k_tr[2], v.g);
+    let tau = m / k;
+    let z = |t: f64| 2.0 - (m * g / k) * (t - tau * (1.0 - (-t / tau).exp()));
+    let (mut lo, mut hi) = (0.0, 2.0);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if z(mid) > 0.0 { lo = mid } else { hi = mid }
+    }
+    let v_imp = (m * g / k) * (1.0 - (-lo / tau).exp());
+    let Contact::Touchdown { speed, crashed } = contact else { panic!("no touchdown") };
+    assert!(crashed && q.ground.crashed);
+    // The touchdown is detected at the end of the 1 ms sub-step that crosses z = 0.
+    assert!((speed - v_imp).abs() < g * 1e-3 + 1e-6, "{speed} vs {v_imp}");
+    // A slow descent is not a crash.
+    let mut q = quad(ModelKind::RigidBody, 0.2, true);
+    let cmd = hover(&v) * 0.98;
+    run(&mut q, &cmd, 3.0, 1e-3);
+    assert!(q.ground.on_ground && !q.ground.crashed && q.ground.impact_speed < 0.5, "{:?}", q.ground);
+    // Resting with low thrust stays on the ground; full thrust lifts off.
+    run(&mut q, &cmd, 5.0, 1e-3);
+    assert_eq!(q.dyn_.pos()[2], 0.0);
+    run(&mut q, &(hover(&v) * 1.2), 1.0, 1e-3);
+    assert!(q.dyn_.pos()[2] > 0.1 && !q.ground.on_ground);
+}
+
+// --- through the FMU binding (the Model trait), without the C layer
+
+fn plant_with(set: &[(V, f64)], ints: &[(V, i32)]) -> (Plant, Store) {
+    let mut io = Store::from_starts(&VARIABLES);
+    for &(v, x) in set {
+        io.set_real(v, x);
+    }
+    for &(v, x) in ints {
+        io.set_integer(v, x);
+    }
+    let mut p = Plant::new();
+    let mut l = Logger::silent(&[]);
+    p.initialize(&mut io, 0.0, &mut Log::new(&mut l)).unwrap();
+    (p, io)
+}
+
+fn step(p: &mut Plant, io: &mut Store, t: f64, h: f64) {
+    let mut l = Logger::silent(&[]);
+    p.do_step(io, t, h, &mut Log::new(&mut l)).unwrap();
+}
+
+fn fly(p: &mut Plant, io: &mut Store, h: f64, t_end: f64, input_fault: Option<(f64, V)>) -> [f64; 6] {
+    let n = (t_end / h).round() as usize;
+    for k in 0..n {
+        let t = k as f64 * h;
+        for (vr, f) in [(V::FCmd1, 1.5942), (V::FCmd2, 1.5941), (V::FCmd3, 1.5942), (V::FCmd4, 1.59415)] {
+            io.set_real(vr, f);
+        }
+        if let Some((tf, vr)) = input_fault {
+            if t >= tf - 1e-9 {
+                io.set_real(vr, 1.0);
+            }
+        }
+        step(p, io, t, h);
+    }
+    [io.real(V::X), io.real(V::Y), io.real(V::Z), io.real(V::Phi), io.real(V::Theta), io.real(V::Psi)]
+}
+
+#[test]
+fn a_fault_by_input_and_by_schedule_give_identical_trajectories() {
+    let (mut a, mut ia) = plant_with(&[(V::Z0, 1.0)], &[]);
+    let by_input = fly(&mut a, &mut ia, 1e-3, 3.0, Some((1.5, V::Loss2)));
+    let (mut b, mut ib) = plant_with(&[(V::Z0, 1.0), (V::FaultTime, 1.5), (V::FaultLoss, 1.0)], &[(V::FaultRotor, 2)]);
+    let by_schedule = fly(&mut b, &mut ib, 1e-3, 3.0, None);
+    assert_eq!(by_input, by_schedule);
+    assert!(by_input[3].abs() > 0.01 || by_input[2] < 0.9, "the fault acted: {by_input:?}");
+}
+
+#[test]
+fn communication_steps_give_the_same_state() {
+    let mut states = vec![];
+    for h in [0.5e-3, 1e-3, 2e-3, 10e-3] {
+        let (mut p, mut io) = plant_with(&[(V::Z0, 2.0)], &[]);
+        states.push(fly(&mut p, &mut io, h, 5.0, None));
+    }
+    for s in &states[1..] {
+        for i in 0..6 {
+            assert!((s[i] - states[0][i]).abs() < 1e-9, "{s:?} vs {:?}", states[0]);
+        }
+    }
+    // 1, 2 and 10 ms steps all integrate in 1 ms sub-steps with the same held inputs: identical.
+    assert_eq!(states[1], states[2]);
+    assert_eq!(states[1], states[3]);
+}
+
+#[test]
+fn noise_is_reproducible_by_seed() {
+    let noisy = |seed: i32| {
+        let (mut p, mut io) = plant_with(&[(V::Z0, 1.0), (V::NoiseAngle, 2e-4), (V::NoisePos, 1e-3)], &[(V::Seed, seed)]);
+        fly(&mut p, &mut io, 1e-3, 0.5, None)
+    };
+    assert_eq!(noisy(7), noisy(7));
+    assert_ne!(noisy(7), noisy(8));
+    let (mut p, mut io) = plant_with(&[(V::Z0, 1.0)], &[]);
+    let clean = fly(&mut p, &mut io, 1e-3, 0.5, None);
+    let n = noisy(7);
+    assert!((n[2] - clean[2]).abs() < 5e-3 && n[2] != clean[2]);
+}

@@ -1,0 +1,193 @@
+//! Project tasks: `cargo xtask fmu | xml | test | demo [experiment..] | bench`.
+//!
+//! Everything a fresh Debian machine with only the Rust toolchain and python3 lacks is installed
+//! from here: libclang (for fmi-sys's bindgen) through apt-get, and a Python virtual environment
+//! (.venv) with the packages of tests/requirements.txt.
+
+use std::fs;
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+type R<T = ()> = Result<T, String>;
+
+/// (package, cdylib stem, modelIdentifier)
+const FMUS: &[(&str, &str, &str)] = &[
+    ("quadftc", "libquadftc.so", "quadftc"),
+    ("quadplant", "libquadplant.so", "quadplant"),
+    ("fmi2-testmodel", "libfmi2_testmodel.so", "fmi2testmodel"),
+];
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+}
+
+fn run(cmd: &mut Command) -> R {
+    eprintln!("xtask: running {cmd:?}");
+    let st = cmd.status().map_err(|e| format!("cannot start {cmd:?}: {e}"))?;
+    if st.success() {
+        Ok(())
+    } else {
+        Err(format!("{cmd:?} failed with {st}"))
+    }
+}
+
+fn cargo() -> Command {
+    let mut c = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    c.current_dir(root());
+    c
+}
+
+fn have_libclang() -> bool {
+    if std::env::var_os("LIBCLANG_PATH").is_some() {
+        return true;
+    }
+    let out = Command::new("ldconfig").arg("-p").output();
+    let listed = out.map(|o| String::from_utf8_lossy(&o.stdout).contains("libclang")).unwrap_or(false);
+    listed
+        || fs::read_dir("/usr/lib")
+            .map(|d| d.flatten().any(|e| e.file_name().to_string_lossy().starts_with("llvm-") && e.path().join("lib/libclang.so").exists()))
+            .unwrap_or(false)
+}
+
+fn is_root() -> bool {
+    Command::new("id").arg("-u").output().map(|o| String::from_utf8_lossy(&o.stdout).trim() == "0").unwrap_or(false)
+}
+
+fn apt_install(pkgs: &[&str]) -> R {
+    let sudo: &[&str] = if is_root() { &[] } else { &["sudo"] };
+    let mut upd = Command::new(sudo.first().copied().unwrap_or("apt-get"));
+    if !sudo.is_empty() {
+        upd.arg("apt-get");
+    }
+    upd.args(["update", "-qq"]);
+    run(&mut upd)?;
+    let mut inst = Command::new(sudo.first().copied().unwrap_or("apt-get"));
+    if !sudo.is_empty() {
+        inst.arg("apt-get");
+    }
+    inst.env("DEBIAN_FRONTEND", "noninteractive").args(["install", "-y", "-qq"]).args(pkgs);
+    run(&mut inst)
+}
+
+/// System packages the build needs (libclang for bindgen in fmi-sys).
+fn ensure_system_deps() -> R {
+    if have_libclang() {
+        return Ok(());
+    }
+    eprintln!("xtask: libclang not found (fmi-sys generates the FMI 2.0 bindings with bindgen); installing libclang-dev");
+    apt_install(&["libclang-dev"]).map_err(|e| format!("{e}\nInstall libclang by hand: apt-get install libclang-dev (or set LIBCLANG_PATH)"))
+}
+
+/// The Python virtual environment with the test and demo packages; returns its python.
+fn ensure_venv() -> R<PathBuf> {
+    let venv = root().join(".venv");
+    let py = venv.join("bin/python");
+    let req = root().join("tests/requirements.txt");
+    let want = fs::read_to_string(&req).map_err(|e| format!("{}: {e}", req.display()))?;
+    let stamp = venv.join(".requirements");
+    if py.exists() && fs::read_to_string(&stamp).ok().as_deref() == Some(want.as_str()) {
+        return Ok(py);
+    }
+    if !py.exists() {
+        let made = run(Command::new("python3").args(["-m", "venv"]).arg(&venv));
+        if made.is_err() {
+            eprintln!("xtask: python3 -m venv failed; installing python3-venv");
+            let _ = fs::remove_dir_all(&venv);
+            apt_install(&["python3-venv"])?;
+            run(Command::new("python3").args(["-m", "venv"]).arg(&venv))?;
+        }
+    }
+    run(Command::new(&py).args(["-m", "pip", "install", "-q", "--disable-pip-version-check", "-r"]).arg(&req))?;
+    fs::write(&stamp, want).map_err(|e| e.to_string())?;
+    Ok(py)
+}
+
+fn add_file(zip: &mut zip::ZipWriter<fs::File>, name: &str, path: &Path) -> R {
+    let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated).unix_permissions(0o644);
+    zip.start_file(name, opts).map_err(|e| e.to_string())?;
+    let mut buf = Vec::new();
+    fs::File::open(path).and_then(|mut f| f.read_to_end(&mut buf)).map_err(|e| format!("{}: {e}", path.display()))?;
+    zip.write_all(&buf).map_err(|e| e.to_string())
+}
+
+/// Builds the release binaries and writes target/fmu/<modelIdentifier>.fmu.
+fn fmu() -> R {
+    ensure_system_deps()?;
+    let out = root().join("target/fmu");
+    let stage = out.join("stage");
+    let _ = fs::remove_dir_all(&stage);
+    fs::create_dir_all(&stage).map_err(|e| e.to_string())?;
+    run(cargo().args(["run", "--quiet", "--release", "--example", "fmu_stage", "--"]).arg(&stage))?;
+    // A target dir of its own: the cdylibs with the `fmu` feature (the exported C symbols) do not
+    // invalidate the test builds of the same crates without it. One build per FMU: quadftc links
+    // the plant crate as an rlib, which must not carry the plant's C symbols into quadftc.so.
+    for (p, _, _) in FMUS {
+        run(cargo().args(["build", "--release", "--lib", "--target-dir", "target/fmu-build", "-p", p, "--features", &format!("{p}/fmu")]))?;
+    }
+    for (_, so, id) in FMUS {
+        let path = out.join(format!("{id}.fmu"));
+        let f = fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let mut zip = zip::ZipWriter::new(f);
+        let s = stage.join(id);
+        add_file(&mut zip, "modelDescription.xml", &s.join("modelDescription.xml"))?;
+        add_file(&mut zip, "documentation/index.html", &s.join("documentation/index.html"))?;
+        add_file(&mut zip, &format!("binaries/linux64/{id}.so"), &root().join("target/fmu-build/release").join(so))?;
+        zip.finish().map_err(|e| e.to_string())?;
+        eprintln!("xtask: wrote {}", path.display());
+    }
+    Ok(())
+}
+
+fn test(extra: &[String]) -> R {
+    fmu()?;
+    let py = ensure_venv()?;
+    run(cargo().args(["test", "--release", "--workspace", "--exclude", "xtask"]))?;
+    let mut pytest = Command::new(&py);
+    pytest.current_dir(root()).args(["-m", "pytest", "tests", "-q", "-n", "2", "-p", "no:cacheprovider"]).args(extra);
+    run(&mut pytest)
+}
+
+fn demo(args: &[String]) -> R {
+    fmu()?;
+    let py = ensure_venv()?;
+    run(cargo().args(["build", "--quiet", "--release", "-p", "quadsim"]))?;
+    let out = root().join("target/demo");
+    fs::create_dir_all(&out).map_err(|e| e.to_string())?;
+    // The experiments through the native driver (progress on stderr, the table on stdout).
+    let table = Command::new(root().join("target/release/quadsim"))
+        .current_dir(root())
+        .args(["--fmu-dir", "target/fmu", "--out", "target/demo"])
+        .args(args)
+        .stderr(std::process::Stdio::inherit())
+        .output()
+        .map_err(|e| format!("cannot run quadsim: {e}"))?;
+    let text = String::from_utf8_lossy(&table.stdout).to_string();
+    println!("{text}");
+    fs::write(out.join("summary.md"), &text).map_err(|e| e.to_string())?;
+    if !table.status.success() {
+        return Err("an experiment failed (see above)".into());
+    }
+    run(Command::new(&py).current_dir(root()).arg("tests/demo_figures.py").arg(&out))?;
+    eprintln!("xtask: CSV, figures and summary.md in {}", out.display());
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let r = match args.first().map(String::as_str) {
+        Some("fmu") => fmu(),
+        Some("xml") => ensure_system_deps().and_then(|_| run(cargo().args(["run", "--quiet", "--release", "--example", "fmu_stage", "--", "--commit"]))),
+        Some("test") => test(&args[1..]),
+        Some("demo") => demo(&args[1..]),
+        Some("bench") => ensure_system_deps().and_then(|_| run(cargo().args(["bench", "--workspace", "--exclude", "xtask"]).args(&args[1..]))),
+        _ => Err("usage: cargo xtask fmu | xml | test [pytest args] | demo [experiment..] | bench".into()),
+    };
+    match r {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("xtask: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
