@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="quadftc" guid="{9f1a6c33-d794-5816-bd7a-3a344e4bc356}" description="Quadcopter fault diagnosis (adaptive sliding-mode Thau observer) and fault-tolerant control (adaptive sliding-mode attitude control with RBF, PID position control, reconfiguration after a total rotor loss) after Nguyen &amp; Hong, Energies 2019, 12(6), 1139" author="quadftc developers" version="0.1.0" generationTool="quadftc fmi2-cs" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="2.0" modelName="quadftc" guid="{c4431200-55c7-54c0-8582-9cce2f88d7a7}" description="Quadcopter fault diagnosis (adaptive sliding-mode Thau observer) and fault-tolerant control (adaptive sliding-mode attitude control with RBF, PID position control, reconfiguration after a total rotor loss) after Nguyen &amp; Hong, Energies 2019, 12(6), 1139" author="quadftc developers" version="0.1.0" generationTool="quadftc fmi2-cs" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="quadftc" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -348,8 +348,8 @@
       <Real unit="s" min="1e-5" max="0.1" start="0.001"/>
     </ScalarVariable>
     <!-- index 70 -->
-    <ScalarVariable name="ftc_mode" valueReference="69" description="0: no reconfiguration; 1: the paper&apos;s eq. (56); 2: physical spin mode (not yet available: behaves as 0)" causality="parameter" variability="fixed">
-      <Integer min="0" max="2" start="1"/>
+    <ScalarVariable name="ftc_mode" valueReference="69" description="0: no reconfiguration; 1: the paper&apos;s eq. (56) (needs negative thrust); 2: physical FTC, the vehicle spins and its thrust axis is steered" causality="parameter" variability="fixed">
+      <Integer min="0" max="2" start="2"/>
     </ScalarVariable>
     <!-- index 71 -->
     <ScalarVariable name="F_max" valueReference="70" description="Thrust ceiling per rotor (match the plant&apos;s)" causality="parameter" variability="fixed">
@@ -514,6 +514,30 @@
     <!-- index 111 -->
     <ScalarVariable name="filter_wn" valueReference="110" description="Natural frequency of the attitude set-point filter" causality="parameter" variability="tunable">
       <Real unit="rad/s" min="0" start="60"/>
+    </ScalarVariable>
+    <!-- index 112 -->
+    <ScalarVariable name="spin_q_rate" valueReference="111" description="ftc_mode 2: LQR weight on the body rates p, q" causality="parameter" variability="fixed">
+      <Real unit="1" min="0" start="1"/>
+    </ScalarVariable>
+    <!-- index 113 -->
+    <ScalarVariable name="spin_q_dir" valueReference="112" description="ftc_mode 2: LQR weight on the thrust-direction error n_x, n_y" causality="parameter" variability="fixed">
+      <Real unit="1" min="0" start="1000"/>
+    </ScalarVariable>
+    <!-- index 114 -->
+    <ScalarVariable name="spin_r_torque" valueReference="113" description="ftc_mode 2: LQR weight on the torque" causality="parameter" variability="fixed">
+      <Real unit="1" min="1e-12" start="100"/>
+    </ScalarVariable>
+    <!-- index 115 -->
+    <ScalarVariable name="opposite_fraction" valueReference="114" description="ftc_mode 2: thrust of the rotor opposite the failed one, as a fraction of its neighbours&apos; mean (0: stopped)" causality="parameter" variability="fixed">
+      <Real unit="1" min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <!-- index 116 -->
+    <ScalarVariable name="land_after_fault" valueReference="115" description="After a handled failure, descend at land_rate and touch down" causality="parameter" variability="fixed">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 117 -->
+    <ScalarVariable name="land_rate" valueReference="116" description="Descent rate of the emergency landing" causality="parameter" variability="tunable">
+      <Real unit="m/s" min="0" start="0.3"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -190,7 +190,7 @@
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 34 -->
-    <ScalarVariable name="crashed" valueReference="33" description="A touchdown faster than crash_speed or tilted more than 60 degrees happened (latched)" causality="output" variability="discrete">
+    <ScalarVariable name="crashed" valueReference="33" description="A touchdown faster than crash_speed or tilted more than 60 degrees happened (latched; the flight ends: rotors stop, the vehicle stays down)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
     <!-- index 35 -->

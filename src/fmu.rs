@@ -9,6 +9,7 @@ use nalgebra::Vector3;
 use quadplant::Vehicle;
 use serde::{Deserialize, Serialize};
 
+use crate::control::spin::SpinWeights;
 use crate::control::{AsmcGains, PositionGains};
 use crate::fdi::IndicatorRule;
 use crate::supervisor::FtcMode;
@@ -33,6 +34,7 @@ pub enum V {
     Alpha1Phi, Alpha1Theta, Alpha1Psi, Alpha2Phi, Alpha2Theta, Alpha2Psi,
     SmcLayer, GammaMax, WMax, RbfSigma,
     KpX, KpY, KpZ, KdX, KdY, KdZ, KiX, KiY, KiZ, TiltMax, FilterWn,
+    SpinQRate, SpinQDir, SpinRTorque, OppositeFraction, LandAfterFault, LandRate,
 }
 
 impl From<V> for u32 {
@@ -57,7 +59,7 @@ const fn t(n: &'static str, vr: V, u: &'static str, s: f64, d: &'static str) -> 
     Variable::parameter(n, vr as u32, u, s, d).tunable().min(0.0)
 }
 
-pub static VARIABLES: [Variable; V::FilterWn as usize + 1] = [
+pub static VARIABLES: [Variable; V::LandRate as usize + 1] = [
     i("phi", V::Phi, "rad", "Roll angle (ZYX Euler)"),
     i("theta", V::Theta, "rad", "Pitch angle"),
     i("psi", V::Psi, "rad", "Yaw angle (continuous)"),
@@ -127,7 +129,7 @@ pub static VARIABLES: [Variable; V::FilterWn as usize + 1] = [
     p("K6", V::K6, "N.s/m", 0.01, "Translational drag along z (assumed)").min(0.0),
     p("g", V::G, "m/s2", 9.81, "Gravity").min(0.0),
     p("Ts", V::Ts, "s", 1e-3, "Internal sample time of the controller (observer T)").min(1e-5).max(0.1),
-    Variable::typed_parameter("ftc_mode", V::FtcModeP as u32, Type::Integer { min: Some(0), max: Some(2) }, Start::Integer(1), "0: no reconfiguration; 1: the paper's eq. (56); 2: physical spin mode (not yet available: behaves as 0)"),
+    Variable::typed_parameter("ftc_mode", V::FtcModeP as u32, Type::Integer { min: Some(0), max: Some(2) }, Start::Integer(2), "0: no reconfiguration; 1: the paper's eq. (56) (needs negative thrust); 2: physical FTC, the vehicle spins and its thrust axis is steered"),
     p("F_max", V::FMax, "N", 3.985, "Thrust ceiling per rotor (match the plant's)").min(0.0),
     Variable::typed_parameter("thrust_limits", V::ThrustLimits as u32, Type::Boolean, Start::Boolean(true), "true: every command in [0, F_max]; false: the paper's idealisation (commands may be negative)"),
     Variable::typed_parameter("body_rates_source", V::BodyRatesSource as u32, Type::Integer { min: Some(0), max: Some(1) }, Start::Integer(0), "0: the inputs p, q, r; 1: derived from the Euler angles and rates"),
@@ -169,6 +171,12 @@ pub static VARIABLES: [Variable; V::FilterWn as usize + 1] = [
     t("Ki_z", V::KiZ, "1/s3", 12.0, "Position PID Ki, z"),
     t("tilt_max", V::TiltMax, "rad", 0.5, "Largest tilt the position loop asks for").max(1.4),
     t("filter_wn", V::FilterWn, "rad/s", 60.0, "Natural frequency of the attitude set-point filter"),
+    p("spin_q_rate", V::SpinQRate, "1", 1.0, "ftc_mode 2: LQR weight on the body rates p, q").min(0.0),
+    p("spin_q_dir", V::SpinQDir, "1", 1e3, "ftc_mode 2: LQR weight on the thrust-direction error n_x, n_y").min(0.0),
+    p("spin_r_torque", V::SpinRTorque, "1", 1e2, "ftc_mode 2: LQR weight on the torque").min(1e-12),
+    p("opposite_fraction", V::OppositeFraction, "1", 0.0, "ftc_mode 2: thrust of the rotor opposite the failed one, as a fraction of its neighbours' mean (0: stopped)").min(0.0).max(1.0),
+    Variable::typed_parameter("land_after_fault", V::LandAfterFault as u32, Type::Boolean, Start::Boolean(false), "After a handled failure, descend at land_rate and touch down"),
+    t("land_rate", V::LandRate, "m/s", 0.3, "Descent rate of the emergency landing"),
 ];
 
 static INFO: ModelInfo = ModelInfo {
@@ -250,6 +258,10 @@ pub fn params(io: &Store) -> Params {
         },
         filter_wn: io.real(V::FilterWn),
         obs: [io.real(V::ObsLambda), io.real(V::ObsAlpha), io.real(V::ObsLk), io.real(V::ObsSMax), io.real(V::ObsKMax)],
+        spin: SpinWeights { q_rate: io.real(V::SpinQRate), q_dir: io.real(V::SpinQDir), r_torque: io.real(V::SpinRTorque) },
+        opposite_fraction: io.real(V::OppositeFraction),
+        land_after_fault: io.boolean(V::LandAfterFault),
+        land_rate: io.real(V::LandRate),
         vehicle,
     }
 }
@@ -311,7 +323,7 @@ fn log_event(log: &mut Log, ev: Event, t: f64) {
     if let Event::Detected { rotor, level, reconfigured } = ev {
         log.info(LOG_FDI, format_args!("fmi2DoStep: fault detected on rotor {} at t = {t:.3} s (estimated loss of effectiveness {level:.3})", rotor + 1));
         if reconfigured {
-            log.info(LOG_FTC, format_args!("fmi2DoStep: reconfigured at t = {t:.3} s: eq. (56) on rotors other than {}, yaw given up", rotor + 1));
+            log.info(LOG_FTC, format_args!("fmi2DoStep: reconfigured at t = {t:.3} s after the loss of rotor {}, yaw given up", rotor + 1));
         }
     }
 }

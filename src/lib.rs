@@ -15,6 +15,7 @@ use quadplant::Vehicle;
 use serde::{Deserialize, Serialize};
 
 use allocation::Allocation;
+use control::spin::{self, Schedule, SpinWeights};
 use control::{Asmc, AsmcGains, PositionGains, PositionPid, SecondOrderFilter};
 use fdi::{IndicatorRule, Indicators, Observer, ObserverGains, V8};
 use supervisor::{FtcMode, Supervisor};
@@ -34,6 +35,13 @@ pub struct Params {
     pub filter_wn: f64,
     /// observer: Lambda, alpha, l_k, s_max, k_max
     pub obs: [f64; 5],
+    /// spin mode (ftc_mode 2): LQR weights
+    pub spin: SpinWeights,
+    /// spin mode: the opposite rotor's thrust as a fraction of its neighbours' mean (0: stopped)
+    pub opposite_fraction: f64,
+    /// after a handled failure, descend at `land_rate` and touch down
+    pub land_after_fault: bool,
+    pub land_rate: f64,
 }
 
 /// The controller's inputs at one tick (the plant outputs and the references).
@@ -88,6 +96,10 @@ pub struct Controller {
     pub filt: [SecondOrderFilter; 3],
     /// clamped commands of the previous tick
     pub cmd_prev: Vector4<f64>,
+    /// spin-mode gain schedules, one per failed rotor (computed at initialization, ftc_mode 2)
+    pub spin: Vec<Schedule>,
+    /// emergency landing: altitude and time where the descent started
+    pub landing: Option<(f64, f64)>,
     pub out: Outputs,
 }
 
@@ -99,6 +111,7 @@ impl Controller {
         let [lambda, alpha, l_k, s_max, k_max] = p.obs;
         let obs_gains = ObserverGains::paper(v.ix, v.iy, v.iz, v.m, lambda, alpha, l_k, s_max, k_max);
         let hover = Vector4::repeat(v.hover_thrust());
+        let spin = if p.ftc == FtcMode::Spin { (0..4).map(|j| Schedule::new(v, j, &p.spin, p.ts)).collect::<Result<Vec<_>, _>>()? } else { Vec::new() };
         Ok(Controller {
             alloc,
             obs_gains,
@@ -109,6 +122,8 @@ impl Controller {
             asmc: [Asmc::new(&p.att[0]), Asmc::new(&p.att[1]), Asmc::new(&p.att[2])],
             filt: [SecondOrderFilter::new(0.0), SecondOrderFilter::new(0.0), SecondOrderFilter::new(inp.psi_ref)],
             cmd_prev: if p.thrust_limits { hover.map(|f| f.min(p.f_max)) } else { hover },
+            spin,
+            landing: None,
             out: Outputs::default(),
         })
     }
@@ -138,29 +153,58 @@ impl Controller {
         }
         let reconf = self.supervisor.reconfigured();
 
+        // --- Emergency landing after a handled failure: the altitude reference descends.
+        let (mut r, mut dr, mut ddr) = (inp.r, inp.dr, inp.ddr);
+        let mut touched_down = false;
+        if p.land_after_fault && reconf.is_some() {
+            let (z0, t0) = *self.landing.get_or_insert((inp.pos[2], t));
+            let z = (z0 - p.land_rate * (t - t0)).max(0.0);
+            r[2] = z;
+            dr[2] = if z > 0.0 { -p.land_rate } else { 0.0 };
+            ddr[2] = 0.0;
+            touched_down = z == 0.0 && inp.pos[2] < 0.03;
+        }
+
         // --- Section 3.3: position PID and the attitude set-points.
-        let airborne = inp.pos[2] > 0.01 || inp.r[2] > 0.01;
-        let sp = self.pid.step(&p.pos, &inp.pos, &inp.vel, &inp.r, &inp.dr, &inp.ddr, e[2], v.m, v.g, &v.k_tr, ts, airborne);
+        let airborne = inp.pos[2] > 0.01 || r[2] > 0.01;
+        let sp = self.pid.step(&p.pos, &inp.pos, &inp.vel, &r, &dr, &ddr, e[2], v.m, v.g, &v.k_tr, ts, airborne);
         self.filt[0].step(sp.phi_d, p.filter_wn, ts);
         self.filt[1].step(sp.theta_d, p.filter_wn, ts);
         self.filt[2].step(inp.psi_ref, p.filter_wn, ts);
 
-        // --- Section 3.2: ASMC with RBF per axis; yaw given up after eq. (56).
-        let inertia = v.inertia();
+        let spin_mode = p.ftc == FtcMode::Spin && reconf.is_some();
         let mut u = Vector4::new(sp.u_t, 0.0, 0.0, 0.0);
-        for a in 0..3 {
-            if a == 2 && reconf.is_some() {
-                continue;
+        let raw = if let (true, Some(j)) = (spin_mode, reconf) {
+            // --- ftc_mode 2: the spinning vehicle's thrust axis (control::spin).
+            let s = &self.spin[j];
+            let g = &s.geometry;
+            let rot = quadplant::rotation_zyx(&e);
+            let (tau, u_t) = spin::control(s, v, &sp.acc, &rot, &inp.body_rates);
+            u[0] = u_t;
+            u[1 + g.axis] = tau;
+            let mut f = Vector4::zeros();
+            let half = u_t / (2.0 + p.opposite_fraction);
+            f[g.pair.0] = half - tau / (2.0 * v.l);
+            f[g.pair.1] = half + tau / (2.0 * v.l);
+            f[g.opposite] = p.opposite_fraction * half;
+            f
+        } else {
+            // --- Section 3.2: ASMC with RBF per axis; yaw given up after eq. (56).
+            let inertia = v.inertia();
+            for a in 0..3 {
+                if a == 2 && reconf.is_some() {
+                    continue;
+                }
+                let f = &self.filt[a];
+                u[a + 1] = self.asmc[a].step(&p.att[a], e[a], de[a], f.x, f.dx, f.ddx, xi[a], 1.0 / inertia[a], ts, true);
             }
-            let f = &self.filt[a];
-            u[a + 1] = self.asmc[a].step(&p.att[a], e[a], de[a], f.x, f.dx, f.ddx, xi[a], 1.0 / inertia[a], ts, true);
-        }
-
-        // --- Allocation: eq. (2) inverse, or eq. (56) for the failed rotor.
-        let raw = match reconf {
-            Some(j) => self.alloc.reconfigured(j, &u),
-            None => self.alloc.healthy(&u),
+            // --- Allocation: eq. (2) inverse, or eq. (56) for the failed rotor.
+            match reconf {
+                Some(j) => self.alloc.reconfigured(j, &u),
+                None => self.alloc.healthy(&u),
+            }
         };
+        let raw = if touched_down { Vector4::zeros() } else { raw };
         let mut f_cmd = raw;
         let mut saturated = [false; 4];
         if p.thrust_limits {

@@ -10,7 +10,7 @@ pub enum FtcMode {
     Off,
     /// The paper's eq. (56): yaw given up, the three remaining rotors hold thrust, roll, pitch.
     Paper,
-    /// Physical spin-mode FTC (not in this version: behaves as Off, documented).
+    /// Physical FTC: the opposite rotor stopped, the vehicle spins, the thrust axis is steered.
     Spin,
 }
 
@@ -51,8 +51,8 @@ impl Supervisor {
         }
         self.t_switch = t;
         self.mode = match ftc {
-            FtcMode::Paper => Mode::Handled(rotor),
-            FtcMode::Off | FtcMode::Spin => Mode::Reported(rotor),
+            FtcMode::Paper | FtcMode::Spin => Mode::Handled(rotor),
+            FtcMode::Off => Mode::Reported(rotor),
         };
     }
 

@@ -29,7 +29,27 @@ fn named() -> Vec<Experiment> {
     e.ftc_mode = 1;
     v.push(e);
     v.push(Experiment::new("partial_loss_paper", Paper, Scenario1 { rotor: 3, t_fault: 14.0, loss: 0.5 }));
+    v.push(Experiment::new("scenario1_physical_mode2", Physical, Scenario1 { rotor: 2, t_fault: 14.0, loss: 1.0 }));
+    let mut e = Experiment::new("scenario1_physical_mode2_noise", Physical, Scenario1 { rotor: 2, t_fault: 14.0, loss: 1.0 });
+    e.noise = true;
+    v.push(e);
+    v.push(Experiment::new("scenario2_physical_mode2", Physical, Scenario2 { rotor: 2, t_fault: 14.0 }));
+    let mut e = Experiment::new("scenario2_physical_mode1", Physical, Scenario2 { rotor: 2, t_fault: 14.0 });
+    e.ftc_mode = 1;
+    v.push(e);
+    let mut e = Experiment::new("landing_physical_mode2", Physical, Scenario1 { rotor: 2, t_fault: 14.0, loss: 1.0 });
+    e.extra.push((Side::Controller, "land_after_fault", Value::Boolean(true)));
+    v.push(e);
     v
+}
+
+fn outcome(e: &Experiment, tr: &quadsim::Trace, m: &Metrics) -> String {
+    let landing = e.extra.iter().any(|(_, n, v)| *n == "land_after_fault" && *v == Value::Boolean(true));
+    let last = tr.time.len() - 1;
+    if landing {
+        return if tr.col("crashed")[last] != 0.0 { "crashed".into() } else if tr.col("on_ground")[last] != 0.0 { format!("landed at {:.2} m/s", tr.col("impact_speed")[last]) } else { "airborne".into() };
+    }
+    (if m.lost { "lost" } else if m.stable { "stable" } else { "unstable" }).into()
 }
 
 fn fmt(x: Option<f64>, scale: f64, unit: &str) -> String {
@@ -98,7 +118,7 @@ fn main() {
                     fmt(m.recovery_time, 1.0, "s"),
                     m.horiz_rms_after_fault * 1e3,
                     m.final_yaw_rate,
-                    if m.lost { "lost" } else if m.stable { "stable" } else { "unstable" }
+                    outcome(&e, &tr, &m)
                 );
             }
             Err(err) => {

@@ -87,7 +87,7 @@ pub static VARIABLES: [Variable; 67] = [
     o("F_4", V::F4, "N", "Thrust produced by rotor 4"),
     bool_out("on_ground", V::OnGround, "The vehicle rests on the ground (z = 0)"),
     o("impact_speed", V::ImpactSpeed, "m/s", "Vertical speed at the last touchdown"),
-    bool_out("crashed", V::Crashed, "A touchdown faster than crash_speed or tilted more than 60 degrees happened (latched)"),
+    bool_out("crashed", V::Crashed, "A touchdown faster than crash_speed or tilted more than 60 degrees happened (latched; the flight ends: rotors stop, the vehicle stays down)"),
     p("m", V::M, "kg", 0.65, "Mass").min(1e-6),
     p("L", V::L, "m", 0.23, "Arm length").min(1e-6),
     p("Ix", V::Ix, "kg.m2", 7.5e-3, "Moment of inertia about body x").min(1e-9),

@@ -336,6 +336,11 @@ impl Quad {
 
     /// One sub-step of length `h`: rotors (with the commands and losses held), RK4, ground.
     pub fn substep(&mut self, cmd: &Vector4<f64>, loss: &Vector4<f64>, offset: &Vector4<f64>, h: f64) -> Contact {
+        if self.ground.crashed {
+            // A crash ends the flight: the wreck stays where it hit the ground, rotors stopped.
+            self.rotors.produced = Vector4::zeros();
+            return Contact::None;
+        }
         let f = self.rotors.produce(cmd, loss, offset, h);
         let v = self.vehicle;
         if self.ground.enabled && self.ground.on_ground {

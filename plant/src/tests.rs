@@ -172,6 +172,9 @@ fn ground_drop_crash_soft_landing_and_rest() {
     let v_imp = (m * g / k) * (1.0 - (-lo / tau).exp());
     let Contact::Touchdown { speed, crashed } = contact else { panic!("no touchdown") };
     assert!(crashed && q.ground.crashed);
+    // A crash ends the flight: full thrust no longer lifts the wreck.
+    run(&mut q, &(hover(&v) * 2.0), 1.0, 1e-3);
+    assert!(q.dyn_.pos()[2] == 0.0 && q.rotors.produced == Vector4::zeros());
     // The touchdown is detected at the end of the 1 ms sub-step that crosses z = 0.
     assert!((speed - v_imp).abs() < g * 1e-3 + 1e-6, "{speed} vs {v_imp}");
     // A slow descent is not a crash.

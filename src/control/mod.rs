@@ -8,3 +8,4 @@ pub mod position;
 pub use asmc::{Asmc, AsmcGains};
 pub use filter::SecondOrderFilter;
 pub use position::{PositionGains, PositionPid};
+pub mod spin;

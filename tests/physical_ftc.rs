@@ -1,0 +1,125 @@
+//! The physical FTC (ftc_mode 2, the default) in the physical setting of DESIGN.md: rigid-body
+//! plant, 0 <= F_i <= F_max = 3.985 N on both FMUs. Bounds of the physical FTC issue.
+
+use std::path::PathBuf;
+
+use quadsim::experiments::{Experiment, Kind, Metrics, Setting, HOVER};
+use quadsim::{Side, Trace, Value};
+
+fn fmu_dir() -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/fmu");
+    assert!(d.join("quadftc.fmu").exists(), "{} has no FMUs: run `cargo xtask fmu` first", d.display());
+    d
+}
+
+fn run(e: &Experiment) -> (Trace, Metrics) {
+    let tr = e.run(&fmu_dir()).unwrap_or_else(|err| panic!("{}: {err}", e.name));
+    let m = Metrics::of(e, &tr);
+    (tr, m)
+}
+
+fn scenario1(rotor: usize, t_fault: f64, noise: bool, f_max: f64) -> Experiment {
+    let mut e = Experiment::new(&format!("s1_r{rotor}_t{t_fault}_n{noise}_f{f_max:.2}"), Setting::Physical, Kind::Scenario1 { rotor, t_fault, loss: 1.0 });
+    e.noise = noise;
+    e.f_max = f_max;
+    e.stop = (t_fault + 30.0).max(44.0);
+    e
+}
+
+fn assert_survives(e: &Experiment, m: &Metrics, strict: bool) {
+    let rotor = e.rotor().unwrap() as i32;
+    let n = &e.name;
+    assert_eq!(m.detected_rotor, rotor, "{n}: diagnosis");
+    assert!(m.detection_time.unwrap() <= 0.020 && m.switch_time.unwrap() <= 0.020, "{n}: flag {:?} switch {:?}", m.detection_time, m.switch_time);
+    assert!(m.max_alt_drop < 0.10, "{n}: altitude drop {}", m.max_alt_drop);
+    assert!(!m.lost && m.stable, "{n}: lost {} stable {}", m.lost, m.stable);
+    assert!(m.min_cmd >= 0.0 && m.max_cmd <= e.f_max, "{n}: commands in [{}, {}]", m.min_cmd, m.max_cmd);
+    if strict {
+        assert!(m.recovery_time.unwrap() <= 1.5, "{n}: back within 5 cm after {:?} s", m.recovery_time);
+        assert!(m.max_horiz_exc < 0.3, "{n}: horizontal excursion {}", m.max_horiz_exc);
+        assert!(m.mean_horiz_err_last10 < 0.05, "{n}: mean horizontal error {}", m.mean_horiz_err_last10);
+    }
+}
+
+fn matrix(rotors: &[usize], noise: bool) {
+    for &rotor in rotors {
+        for t_fault in [10.0, 14.0, 17.3] {
+            let e = scenario1(rotor, t_fault, noise, 3.985);
+            let (_, m) = run(&e);
+            assert_survives(&e, &m, true);
+        }
+    }
+}
+
+#[test]
+fn scenario1_every_rotor_and_fault_time_rotors_1_2() {
+    matrix(&[1, 2], false);
+}
+
+#[test]
+fn scenario1_every_rotor_and_fault_time_rotors_3_4() {
+    matrix(&[3, 4], false);
+}
+
+#[test]
+fn scenario1_every_rotor_and_fault_time_with_noise_rotors_1_2() {
+    matrix(&[1, 2], true);
+}
+
+#[test]
+fn scenario1_every_rotor_and_fault_time_with_noise_rotors_3_4() {
+    matrix(&[3, 4], true);
+}
+
+#[test]
+fn scenario2_tracks_the_circle_on_three_rotors() {
+    for noise in [false, true] {
+        let mut e = Experiment::new("s2", Setting::Physical, Kind::Scenario2 { rotor: 2, t_fault: 14.0 });
+        e.noise = noise;
+        let (_, m) = run(&e);
+        assert!(m.horiz_rms_after_fault < 0.05 && m.horiz_max_after_fault < 0.2, "noise {noise}: RMS {} max {}", m.horiz_rms_after_fault, m.horiz_max_after_fault);
+        assert!(m.stable && !m.lost && m.min_cmd >= 0.0 && m.max_cmd <= e.f_max);
+    }
+}
+
+#[test]
+fn survives_rotor_ceilings_from_2_2_to_4_times_hover() {
+    for k in [2.2, 2.5, 3.0, 4.0] {
+        let e = scenario1(2, 14.0, false, k * HOVER);
+        let (_, m) = run(&e);
+        assert_survives(&e, &m, false);
+    }
+}
+
+#[test]
+fn emergency_landing_touches_down_softly_and_upright() {
+    let mut e = scenario1(2, 14.0, false, 3.985);
+    e.extra.push((Side::Controller, "land_after_fault", Value::Boolean(true)));
+    let (tr, _) = run(&e);
+    let last = tr.time.len() - 1;
+    assert!(tr.col("crashed").iter().all(|&c| c == 0.0), "the touchdown must not be a crash");
+    assert!(tr.col("on_ground")[last] != 0.0 && tr.col("z")[last] == 0.0, "it is on the ground at the end");
+    let impact = tr.col("impact_speed")[last];
+    assert!(impact > 0.0 && impact < 0.5, "touchdown at {impact} m/s");
+    let tilt = (tr.col("phi")[last].cos() * tr.col("theta")[last].cos()).acos().to_degrees();
+    assert!(tilt < 30.0, "upright: tilt {tilt} deg");
+}
+
+#[test]
+fn the_papers_reconfiguration_loses_the_vehicle_with_physical_rotors() {
+    for kind in [Kind::Scenario1 { rotor: 2, t_fault: 14.0, loss: 1.0 }, Kind::Scenario2 { rotor: 2, t_fault: 14.0 }] {
+        let mut e = Experiment::new("mode1_physical", Setting::Physical, kind);
+        e.ftc_mode = 1;
+        let (_, m) = run(&e);
+        assert!(m.lost, "{kind:?}: eq. (56) with 0 <= F <= F_max must fail");
+        assert!(m.min_cmd >= 0.0 && m.max_cmd <= e.f_max, "limits hold even so");
+    }
+}
+
+#[test]
+fn body_rates_derived_from_euler_angles_work_too() {
+    let mut e = scenario1(2, 14.0, false, 3.985);
+    e.extra.push((Side::Controller, "body_rates_source", Value::Integer(1)));
+    let (_, m) = run(&e);
+    assert_survives(&e, &m, true);
+}
