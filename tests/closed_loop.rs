@@ -2,22 +2,11 @@
 //! native driver (quadsim), in the paper's setting (plant model 1, no thrust limits, ftc_mode 1)
 //! unless stated. The numbers are the bounds of the controller issue.
 
-use std::path::PathBuf;
-
-use quadsim::experiments::{references, section41_offsets, Experiment, Kind, Metrics, Setting};
+use quadsim::experiments::{references, section41_offsets, Experiment, Kind, Setting};
 use quadsim::Trace;
 
-fn fmu_dir() -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/fmu");
-    assert!(d.join("quadftc.fmu").exists(), "{} has no FMUs: run `cargo xtask fmu` first", d.display());
-    d
-}
-
-fn run(e: &Experiment) -> (Trace, Metrics) {
-    let tr = e.run(&fmu_dir()).unwrap_or_else(|err| panic!("{}: {err}", e.name));
-    let m = Metrics::of(e, &tr);
-    (tr, m)
-}
+mod common;
+use common::run;
 
 fn window(tr: &Trace, name: &str, t0: f64, t1: f64) -> Vec<f64> {
     tr.time.iter().zip(tr.col(name)).filter(|(t, _)| **t >= t0 && **t <= t1).map(|(_, v)| *v).collect()

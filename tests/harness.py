@@ -152,6 +152,14 @@ class CoSim:
             src, dst = (plant, ctrl) if side == "p" else (ctrl, plant)
             self._vr[side] = ([src.vars[n].valueReference for n in names], [dst.vars[n].valueReference for n in names])
         self.rec = [(ctrl, n) for n in ctrl.outputs()] + [(plant, n) for n in plant.outputs()]
+        # Recording: one getter call per FMU and base type.
+        self._rec_calls = []
+        for slave in (ctrl, plant):
+            for typ, getter in (("Real", "getReal"), ("Integer", "getInteger"), ("Boolean", "getBoolean")):
+                names = [n for s2, n in self.rec if s2 is slave and slave.vars[n].type == typ]
+                if names:
+                    self._rec_calls.append((slave, getter, [slave.vars[n].valueReference for n in names], names))
+        self._rec_order = [n for _, _, _, names in self._rec_calls for n in names]
 
     def _exchange(self) -> None:
         for (src, dst, side) in ((self.plant, self.ctrl, "p"), (self.ctrl, self.plant, "c")):
@@ -176,11 +184,14 @@ class CoSim:
         self.ctrl.call("exitInitializationMode")
         n = int(math.ceil((stop - start) / h - 1e-9))
         time = np.empty(n + 1)
-        data = np.empty((n + 1, len(self.rec)))
+        data = np.empty((n + 1, len(self._rec_order)))
         for k in range(n + 1):
             t = min(start + k * h, stop)
             time[k] = t
-            data[k] = [float(slave.get(name)) for slave, name in self.rec]
+            row = []
+            for slave, getter, vrs, _ in self._rec_calls:
+                row.extend(slave.call(getter, vrs))
+            data[k] = row
             if k == n:
                 break
             step = min(start + (k + 1) * h, stop) - t
@@ -189,7 +200,7 @@ class CoSim:
             self._exchange()
             self.ctrl.call("doStep", t, step)
             self.plant.call("doStep", t, step)
-        return Trace(time, {name: data[:, i] for i, (_, name) in enumerate(self.rec)})
+        return Trace(time, {name: data[:, i] for i, name in enumerate(self._rec_order)})
 
 
 # --- the reference experiments of DESIGN.md (the same as driver/src/experiments.rs)

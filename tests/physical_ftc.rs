@@ -1,22 +1,11 @@
 //! The physical FTC (ftc_mode 2, the default) in the physical setting of DESIGN.md: rigid-body
 //! plant, 0 <= F_i <= F_max = 3.985 N on both FMUs. Bounds of the physical FTC issue.
 
-use std::path::PathBuf;
-
 use quadsim::experiments::{Experiment, Kind, Metrics, Setting, HOVER};
-use quadsim::{Side, Trace, Value};
+use quadsim::{Side, Value};
 
-fn fmu_dir() -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/fmu");
-    assert!(d.join("quadftc.fmu").exists(), "{} has no FMUs: run `cargo xtask fmu` first", d.display());
-    d
-}
-
-fn run(e: &Experiment) -> (Trace, Metrics) {
-    let tr = e.run(&fmu_dir()).unwrap_or_else(|err| panic!("{}: {err}", e.name));
-    let m = Metrics::of(e, &tr);
-    (tr, m)
-}
+mod common;
+use common::run;
 
 fn scenario1(rotor: usize, t_fault: f64, noise: bool, f_max: f64) -> Experiment {
     let mut e = Experiment::new(&format!("s1_r{rotor}_t{t_fault}_n{noise}_f{f_max:.2}"), Setting::Physical, Kind::Scenario1 { rotor, t_fault, loss: 1.0 });

@@ -143,6 +143,8 @@ fn test(extra: &[String]) -> R {
     fmu()?;
     let py = ensure_venv()?;
     run(cargo().args(["test", "--release", "--workspace", "--exclude", "xtask"]))?;
+    // The pytest suite compares fmpy with the native driver's CLI.
+    run(cargo().args(["build", "--quiet", "--release", "-p", "quadsim"]))?;
     let mut pytest = Command::new(&py);
     pytest.current_dir(root()).args(["-m", "pytest", "tests", "-q", "-n", "2", "-p", "no:cacheprovider"]).args(extra);
     run(&mut pytest)
