@@ -106,8 +106,7 @@ impl Experiment {
     }
 
     /// The scripted inputs at time t.
-    pub fn script(&self, t: f64) -> Vec<(Side, &'static str, Value)> {
-        let mut v = Vec::with_capacity(16);
+    pub fn script(&self, t: f64, v: &mut Vec<(Side, &'static str, Value)>) {
         let r = references(&self.kind, t);
         for (name, x) in ["x_ref", "y_ref", "z_ref", "x_ref_dot", "y_ref_dot", "z_ref_dot", "x_ref_ddot", "y_ref_ddot", "z_ref_ddot"].iter().zip(r) {
             v.push((Side::Controller, *name, Value::Real(x)));
@@ -122,16 +121,31 @@ impl Experiment {
             Kind::Scenario2 { rotor, t_fault } if t >= t_fault - 1e-9 => v.push((Side::Plant, LOSS[rotor - 1], Value::Real(1.0))),
             _ => {}
         }
-        v
     }
 
-    /// Loads the two FMUs and runs the experiment.
+    /// Loads the two FMUs and runs the experiment, recording every point.
     pub fn run(&self, fmu_dir: &Path) -> Result<Trace> {
+        self.run_recording(fmu_dir, 1)
+    }
+
+    /// The same, recording every `every`-th point (0: nothing).
+    pub fn run_recording(&self, fmu_dir: &Path, every: usize) -> Result<Trace> {
+        let mut sim = self.cosim(fmu_dir)?;
+        let params = self.params();
+        sim.run(0.0, self.stop, self.step, &params, &|t, out| self.script(t, out), every)
+    }
+
+    /// Runs on an already loaded co-simulation (reset first when it has run before).
+    pub fn run_on(&self, sim: &mut CoSim, every: usize) -> Result<Trace> {
+        let params = self.params();
+        sim.run(0.0, self.stop, self.step, &params, &|t, out| self.script(t, out), every)
+    }
+
+    /// The two FMUs loaded and connected.
+    pub fn cosim(&self, fmu_dir: &Path) -> Result<CoSim> {
         let ctrl = Slave::load(&fmu_dir.join("quadftc.fmu"), "quadftc")?;
         let plant = Slave::load(&fmu_dir.join("quadplant.fmu"), "quadplant")?;
-        let mut sim = CoSim::new(ctrl, plant);
-        let params = self.params();
-        sim.run(0.0, self.stop, self.step, &params, &|t| self.script(t), 1)
+        Ok(CoSim::new(ctrl, plant))
     }
 }
 

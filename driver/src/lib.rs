@@ -19,6 +19,8 @@ use fmi::CS;
 use fmi::schema::fmi2::{Causality, ScalarVariableElement};
 use fmi::traits::FmiImport;
 
+pub use fmi::schema::fmi2::Causality as VarCausality;
+
 pub type Result<T> = std::result::Result<T, String>;
 
 static LOG: Mutex<Vec<String>> = Mutex::new(Vec::new());
@@ -160,6 +162,33 @@ impl Slave {
         }
     }
 
+    /// Sets several Reals in one fmi2SetReal call.
+    pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
+        let r = self.inst.set_real(vrs, values);
+        self.check("fmi2SetReal", r).map(|_| ())
+    }
+
+    /// Gets several Reals in one fmi2GetReal call.
+    pub fn get_reals(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<()> {
+        let r = self.inst.get_real(vrs, values);
+        self.check("fmi2GetReal", r).map(|_| ())
+    }
+
+    pub fn get_integers(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<()> {
+        let r = self.inst.get_integer(vrs, values);
+        self.check("fmi2GetInteger", r).map(|_| ())
+    }
+
+    pub fn get_booleans(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<()> {
+        let r = self.inst.get_boolean(vrs, values);
+        self.check("fmi2GetBoolean", r).map(|_| ())
+    }
+
+    /// Value references of the named variables (an error names the first unknown one).
+    pub fn vrs(&self, names: &[&str]) -> Result<Vec<u32>> {
+        names.iter().map(|n| self.var(n).map(|v| v.vr)).collect()
+    }
+
     pub fn get(&mut self, name: &str) -> Result<Value> {
         let var = self.var(name)?.clone();
         self.get_vr(&var)
@@ -170,6 +199,18 @@ impl Slave {
         self.check("fmi2SetupExperiment", r)?;
         let r = self.inst.enter_initialization_mode();
         self.check("fmi2EnterInitializationMode", r).map(|_| ())
+    }
+
+    /// fmi2SetDebugLogging for every category.
+    pub fn set_debug_logging(&mut self, on: bool) -> Result<()> {
+        let r = self.inst.set_debug_logging(on, &[]);
+        self.check("fmi2SetDebugLogging", r).map(|_| ())
+    }
+
+    /// fmi2Reset: back to the state after instantiation, ready for another run.
+    pub fn reset(&mut self) -> Result<()> {
+        let r = self.inst.reset();
+        self.check("fmi2Reset", r).map(|_| ())
     }
 
     pub fn exit_init(&mut self) -> Result<()> {
@@ -223,85 +264,145 @@ impl Trace {
     }
 }
 
-/// The controller and the plant, connected by name.
+/// Real variables of one FMU read in one call (and their buffer).
+struct Batch {
+    vrs: Vec<u32>,
+    buf: Vec<f64>,
+}
+
+/// The outputs of one FMU grouped by base type, for recording in three calls.
+struct Recorder {
+    reals: Vec<u32>,
+    ints: Vec<u32>,
+    bools: Vec<u32>,
+    rbuf: Vec<f64>,
+    ibuf: Vec<i32>,
+}
+
+impl Recorder {
+    fn new(s: &Slave) -> (Self, Vec<String>) {
+        let outs = s.outputs();
+        let pick = |k: Kind| outs.iter().filter(|v| v.kind == k).map(|v| (v.vr, v.name.clone())).collect::<Vec<_>>();
+        let (r, i, b) = (pick(Kind::Real), pick(Kind::Integer), pick(Kind::Boolean));
+        let names = r.iter().chain(i.iter()).chain(b.iter()).map(|(_, n)| n.clone()).collect();
+        let n = r.len().max(i.len()).max(b.len());
+        (
+            Recorder { reals: r.iter().map(|x| x.0).collect(), ints: i.iter().map(|x| x.0).collect(), bools: b.iter().map(|x| x.0).collect(), rbuf: vec![0.0; n], ibuf: vec![0; n] },
+            names,
+        )
+    }
+
+    fn record(&mut self, s: &mut Slave, cols: &mut [Vec<f64>]) -> Result<()> {
+        let mut c = 0;
+        let nr = self.reals.len();
+        s.get_reals(&self.reals, &mut self.rbuf[..nr])?;
+        for x in &self.rbuf[..nr] {
+            cols[c].push(*x);
+            c += 1;
+        }
+        for (vrs, boolean) in [(&self.ints, false), (&self.bools, true)] {
+            let n = vrs.len();
+            if boolean {
+                s.get_booleans(vrs, &mut self.ibuf[..n])?;
+            } else {
+                s.get_integers(vrs, &mut self.ibuf[..n])?;
+            }
+            for x in &self.ibuf[..n] {
+                cols[c].push(if boolean { (*x != 0) as i32 as f64 } else { *x as f64 });
+                c += 1;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The controller and the plant, connected by name (every connection is a Real).
 pub struct CoSim {
     pub ctrl: Slave,
     pub plant: Slave,
-    /// (source var on plant, destination var on controller) and back
-    p2c: Vec<(Var, Var)>,
-    c2p: Vec<(Var, Var)>,
-    rec_ctrl: Vec<Var>,
-    rec_plant: Vec<Var>,
+    p2c: (Batch, Vec<u32>),
+    c2p: (Batch, Vec<u32>),
+    rec: (Recorder, Recorder),
+    names: Vec<String>,
 }
 
-fn connections(from: &Slave, to: &Slave) -> Vec<(Var, Var)> {
-    from.outputs()
+fn connections(from: &Slave, to: &Slave) -> (Batch, Vec<u32>) {
+    let pairs: Vec<(u32, u32)> = from
+        .outputs()
         .into_iter()
-        .filter_map(|o| to.var(&o.name).ok().filter(|i| i.causality == Causality::Input).map(|i| (o.clone(), i.clone())))
-        .collect()
+        .filter(|o| o.kind == Kind::Real)
+        .filter_map(|o| to.var(&o.name).ok().filter(|i| i.causality == Causality::Input && i.kind == Kind::Real).map(|i| (o.vr, i.vr)))
+        .collect();
+    let n = pairs.len();
+    (Batch { vrs: pairs.iter().map(|p| p.0).collect(), buf: vec![0.0; n] }, pairs.iter().map(|p| p.1).collect())
 }
+
+/// A scripted input: which FMU, which variable, which value.
+pub type Scripted = (Side, &'static str, Value);
 
 impl CoSim {
     pub fn new(ctrl: Slave, plant: Slave) -> Self {
         let p2c = connections(&plant, &ctrl);
         let c2p = connections(&ctrl, &plant);
-        let rec_ctrl = ctrl.outputs();
-        let rec_plant = plant.outputs();
-        CoSim { ctrl, plant, p2c, c2p, rec_ctrl, rec_plant }
+        let (rc, nc) = Recorder::new(&ctrl);
+        let (rp, np) = Recorder::new(&plant);
+        let names = nc.into_iter().chain(np).collect();
+        CoSim { ctrl, plant, p2c, c2p, rec: (rc, rp), names }
     }
 
+    /// Resets both FMUs (fmi2Reset) for another run.
+    pub fn reset(&mut self) -> Result<()> {
+        self.ctrl.reset()?;
+        self.plant.reset()
+    }
+
+    /// (plant -> controller, controller -> plant) connections.
     pub fn connected(&self) -> (usize, usize) {
-        (self.p2c.len(), self.c2p.len())
+        (self.p2c.1.len(), self.c2p.1.len())
+    }
+
+    fn plant_to_ctrl(&mut self) -> Result<()> {
+        let (b, dst) = &mut self.p2c;
+        self.plant.get_reals(&b.vrs, &mut b.buf)?;
+        self.ctrl.set_reals(dst, &b.buf)
     }
 
     fn exchange(&mut self) -> Result<()> {
-        for (o, i) in self.p2c.clone() {
-            let v = self.plant.get_vr(&o)?;
-            self.ctrl.set_vr(&i, v)?;
-        }
-        for (o, i) in self.c2p.clone() {
-            let v = self.ctrl.get_vr(&o)?;
-            self.plant.set_vr(&i, v)?;
-        }
-        Ok(())
+        self.plant_to_ctrl()?;
+        let (b, dst) = &mut self.c2p;
+        self.ctrl.get_reals(&b.vrs, &mut b.buf)?;
+        self.plant.set_reals(dst, &b.buf)
     }
 
     /// Runs from `start` to `stop` at step `h`: `params` are set before initialization,
-    /// `script(t)` gives the scripted inputs at each communication point (also at t = start,
-    /// in initialization mode). Records every `every`-th point.
-    pub fn run(&mut self, start: f64, stop: f64, h: f64, params: &[(Side, &str, Value)], script: &dyn Fn(f64) -> Vec<(Side, &'static str, Value)>, every: usize) -> Result<Trace> {
-        for (side, name, v) in params {
-            match side {
-                Side::Controller => self.ctrl.set(name, *v)?,
-                Side::Plant => self.plant.set(name, *v)?,
-            }
-        }
+    /// `script(t, out)` pushes the scripted inputs at each communication point (also at
+    /// t = start, in initialization mode) into `out`. Records every `every`-th point (0: none).
+    pub fn run(&mut self, start: f64, stop: f64, h: f64, params: &[Scripted], script: &dyn Fn(f64, &mut Vec<Scripted>), every: usize) -> Result<Trace> {
+        self.apply(params)?;
         self.plant.setup(start, stop)?;
         self.ctrl.setup(start, stop)?;
-        self.apply(script(start))?;
+        let mut inputs = Vec::with_capacity(32);
+        script(start, &mut inputs);
+        self.apply(&inputs)?;
         // Initialization: the plant's initial outputs feed the controller's initial inputs.
         self.plant.exit_init()?;
-        for (o, i) in self.p2c.clone() {
-            let v = self.plant.get_vr(&o)?;
-            self.ctrl.set_vr(&i, v)?;
-        }
+        self.plant_to_ctrl()?;
         self.ctrl.exit_init()?;
-        let mut trace = Trace {
-            names: self.rec_ctrl.iter().chain(self.rec_plant.iter()).map(|v| v.name.clone()).collect(),
-            ..Default::default()
-        };
+        let mut trace = Trace { names: self.names.clone(), ..Default::default() };
         trace.cols = vec![Vec::new(); trace.names.len()];
         let n = ((stop - start) / h - 1e-9).ceil() as usize;
         for k in 0..=n {
             let t = (start + k as f64 * h).min(stop);
-            if k % every == 0 || k == n {
+            if every > 0 && (k % every == 0 || k == n) {
                 self.record(&mut trace, t)?;
             }
             if k == n {
                 break;
             }
             let step = (start + (k + 1) as f64 * h).min(stop) - t;
-            self.apply(script(t))?;
+            inputs.clear();
+            script(t, &mut inputs);
+            self.apply(&inputs)?;
             self.exchange()?;
             self.ctrl.do_step(t, step)?;
             self.plant.do_step(t, step)?;
@@ -309,27 +410,29 @@ impl CoSim {
         Ok(trace)
     }
 
-    fn apply(&mut self, inputs: Vec<(Side, &'static str, Value)>) -> Result<()> {
-        for (side, name, v) in inputs {
-            match side {
-                Side::Controller => self.ctrl.set(name, v)?,
-                Side::Plant => self.plant.set(name, v)?,
-            }
+    fn apply(&mut self, inputs: &[Scripted]) -> Result<()> {
+        for &(side, name, v) in inputs {
+            let s = match side {
+                Side::Controller => &mut self.ctrl,
+                Side::Plant => &mut self.plant,
+            };
+            let var = s.var(name)?;
+            let (vr, kind) = (var.vr, var.kind);
+            let r = match kind {
+                Kind::Real => s.inst.set_real(&[vr], &[v.as_f64()]).map(|_| ()),
+                Kind::Integer => s.inst.set_integer(&[vr], &[v.as_f64() as i32]).map(|_| ()),
+                Kind::Boolean => s.inst.set_boolean(&[vr], &[(v.as_f64() != 0.0) as i32]).map(|_| ()),
+            };
+            s.check(&format!("setting {name}"), r)?;
         }
         Ok(())
     }
 
     fn record(&mut self, trace: &mut Trace, t: f64) -> Result<()> {
         trace.time.push(t);
-        let mut c = 0;
-        for v in self.rec_ctrl.clone() {
-            trace.cols[c].push(self.ctrl.get_vr(&v)?.as_f64());
-            c += 1;
-        }
-        for v in self.rec_plant.clone() {
-            trace.cols[c].push(self.plant.get_vr(&v)?.as_f64());
-            c += 1;
-        }
-        Ok(())
+        let nc = self.rec.0.reals.len() + self.rec.0.ints.len() + self.rec.0.bools.len();
+        let (a, b) = trace.cols.split_at_mut(nc);
+        self.rec.0.record(&mut self.ctrl, a)?;
+        self.rec.1.record(&mut self.plant, b)
     }
 }

@@ -441,10 +441,16 @@ pub unsafe fn reset<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
 
 /// Looks up every value reference of a call as a variable of base type `ty`.
 fn lookup<M: Model>(inst: &Instance<M>, vrs: &[u32], ty: &str) -> Result<(), String> {
+    let want = match ty {
+        "Real" => 0,
+        "Integer" => 1,
+        "Boolean" => 2,
+        _ => 3,
+    };
     for &vr in vrs {
         match inst.variable(vr) {
             None => return Err(format!("value reference {vr} is unknown")),
-            Some(v) if v.ty.name() != ty => return Err(format!("value reference {vr} ({}) is a {}, not a {ty}", v.name, v.ty.name())),
+            Some(v) if v.ty.index() != want => return Err(format!("value reference {vr} ({}) is a {}, not a {ty}", v.name, v.ty.name())),
             Some(_) => {}
         }
     }

@@ -48,6 +48,17 @@ pub enum Type {
 }
 
 impl Type {
+    /// 0 Real, 1 Integer, 2 Boolean, 3 String.
+    #[inline]
+    pub fn index(&self) -> u8 {
+        match self {
+            Type::Real { .. } => 0,
+            Type::Integer { .. } => 1,
+            Type::Boolean => 2,
+            Type::String => 3,
+        }
+    }
+
     pub fn name(&self) -> &'static str {
         match self {
             Type::Real { .. } => "Real",

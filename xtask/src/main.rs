@@ -182,7 +182,9 @@ fn main() -> ExitCode {
         Some("xml") => ensure_system_deps().and_then(|_| run(cargo().args(["run", "--quiet", "--release", "--example", "fmu_stage", "--", "--commit"]))),
         Some("test") => test(&args[1..]),
         Some("demo") => demo(&args[1..]),
-        Some("bench") => ensure_system_deps().and_then(|_| run(cargo().args(["bench", "--workspace", "--exclude", "xtask"]).args(&args[1..]))),
+        Some("bench") => fmu()
+            .and_then(|_| run(cargo().args(["bench", "--bench", "step", "--"]).args(&args[1..])))
+            .and_then(|_| run(Command::new("python3").current_dir(root()).args(["benchmarks/table.py", "target/criterion"]))),
         _ => Err("usage: cargo xtask fmu | xml | test [pytest args] | demo [experiment..] | bench".into()),
     };
     match r {
