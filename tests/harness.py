@@ -143,7 +143,8 @@ class Trace:
 class CoSim:
     """The controller and the plant, connected by name."""
 
-    def __init__(self, ctrl: Slave, plant: Slave):
+    def __init__(self, ctrl: Slave, plant: Slave, record: list[str] | None = None):
+        """record: the output names to record (default: every output of both FMUs)."""
         self.ctrl, self.plant = ctrl, plant
         self.p2c = [n for n in plant.outputs() if n in ctrl.vars and ctrl.vars[n].causality == "input"]
         self.c2p = [n for n in ctrl.outputs() if n in plant.vars and plant.vars[n].causality == "input"]
@@ -152,6 +153,11 @@ class CoSim:
             src, dst = (plant, ctrl) if side == "p" else (ctrl, plant)
             self._vr[side] = ([src.vars[n].valueReference for n in names], [dst.vars[n].valueReference for n in names])
         self.rec = [(ctrl, n) for n in ctrl.outputs()] + [(plant, n) for n in plant.outputs()]
+        if record is not None:
+            unknown = set(record) - {n for _, n in self.rec}
+            if unknown:
+                raise KeyError(f"not outputs of either FMU: {sorted(unknown)}")
+            self.rec = [(s, n) for s, n in self.rec if n in record]
         # Recording: one getter call per FMU and base type.
         self._rec_calls = []
         for slave in (ctrl, plant):
@@ -272,12 +278,13 @@ class Experiment:
             out.append(("plant", f"loss_{self.rotor}", self.loss))
         return out
 
-    def run(self, ctrl_fmu: Path | None = None, plant_fmu: Path | None = None) -> Trace:
+    def run(self, ctrl_fmu: Path | None = None, plant_fmu: Path | None = None, record: list[str] | None = None,
+            validate: bool = True) -> Trace:
         stop = self.stop or (40.0 if self.kind == "fault_estimation" else 44.0)
-        ctrl = Slave(ctrl_fmu or fmu_path("quadftc"), "quadftc")
-        plant = Slave(plant_fmu or fmu_path("quadplant"), "quadplant")
+        ctrl = Slave(ctrl_fmu or fmu_path("quadftc"), "quadftc", validate=validate)
+        plant = Slave(plant_fmu or fmu_path("quadplant"), "quadplant", validate=validate)
         try:
-            return CoSim(ctrl, plant).run(stop, self.step, self.params(), self.script)
+            return CoSim(ctrl, plant, record).run(stop, self.step, self.params(), self.script)
         finally:
             ctrl.free()
             plant.free()

@@ -182,10 +182,11 @@ fn main() -> ExitCode {
         Some("xml") => ensure_system_deps().and_then(|_| run(cargo().args(["run", "--quiet", "--release", "--example", "fmu_stage", "--", "--commit"]))),
         Some("test") => test(&args[1..]),
         Some("demo") => demo(&args[1..]),
+        Some("campaign") => fmu().and_then(|_| ensure_venv()).and_then(|py| run(Command::new(py).current_dir(root()).arg("tests/campaign.py").args(&args[1..]))),
         Some("bench") => fmu()
             .and_then(|_| run(cargo().args(["bench", "--bench", "step", "--"]).args(&args[1..])))
             .and_then(|_| run(Command::new("python3").current_dir(root()).args(["benchmarks/table.py", "target/criterion"]))),
-        _ => Err("usage: cargo xtask fmu | xml | test [pytest args] | demo [experiment..] | bench".into()),
+        _ => Err("usage: cargo xtask fmu | xml | test [pytest args] | demo [experiment..] | bench | campaign [--runs N --seed S ..]".into()),
     };
     match r {
         Ok(()) => ExitCode::SUCCESS,
