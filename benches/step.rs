@@ -33,7 +33,7 @@ fn controller(ftc_mode: i32, failed: Option<usize>) -> (Controller, quadftc::Par
         c.supervisor.on_flag(j, FtcMode::from_int(ftc_mode), 0.0);
     }
     for k in 0..100 {
-        c.tick(&p, &inp, k as f64 * 1e-3);
+        c.tick(&p, &inp, k as f64 * 1e-3, 0.0);
     }
     (c, p, inp)
 }
@@ -46,7 +46,7 @@ fn bench_tick(cr: &mut Criterion) {
         g.bench_function(name, |b| {
             b.iter(|| {
                 t += 1e-3;
-                black_box(c.tick(black_box(&p), black_box(&inp), t))
+                black_box(c.tick(black_box(&p), black_box(&inp), t, 0.0))
             })
         });
     }

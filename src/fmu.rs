@@ -34,7 +34,7 @@ pub enum V {
     Alpha1Phi, Alpha1Theta, Alpha1Psi, Alpha2Phi, Alpha2Theta, Alpha2Psi,
     SmcLayer, GammaMax, WMax, RbfSigma,
     KpX, KpY, KpZ, KdX, KdY, KdZ, KiX, KiY, KiZ, TiltMax, FilterWn,
-    SpinQRate, SpinQDir, SpinRTorque, OppositeFraction, LandAfterFault, LandRate,
+    SpinQRate, SpinQDir, SpinRTorque, OppositeFraction, LandAfterFault, LandRate, NConfirm,
 }
 
 impl From<V> for u32 {
@@ -59,7 +59,7 @@ const fn t(n: &'static str, vr: V, u: &'static str, s: f64, d: &'static str) -> 
     Variable::parameter(n, vr as u32, u, s, d).tunable().min(0.0)
 }
 
-pub static VARIABLES: [Variable; V::LandRate as usize + 1] = [
+pub static VARIABLES: [Variable; V::NConfirm as usize + 1] = [
     i("phi", V::Phi, "rad", "Roll angle (ZYX Euler)"),
     i("theta", V::Theta, "rad", "Pitch angle"),
     i("psi", V::Psi, "rad", "Yaw angle (continuous)"),
@@ -170,13 +170,14 @@ pub static VARIABLES: [Variable; V::LandRate as usize + 1] = [
     t("Ki_y", V::KiY, "1/s3", 0.5, "Position PID Ki, y"),
     t("Ki_z", V::KiZ, "1/s3", 12.0, "Position PID Ki, z"),
     t("tilt_max", V::TiltMax, "rad", 0.5, "Largest tilt the position loop asks for").max(1.4),
-    t("filter_wn", V::FilterWn, "rad/s", 60.0, "Natural frequency of the attitude set-point filter"),
+    t("filter_wn", V::FilterWn, "rad/s", 30.0, "Natural frequency of the attitude set-point filter"),
     p("spin_q_rate", V::SpinQRate, "1", 1.0, "ftc_mode 2: LQR weight on the body rates p, q").min(0.0),
     p("spin_q_dir", V::SpinQDir, "1", 1e3, "ftc_mode 2: LQR weight on the thrust-direction error n_x, n_y").min(0.0),
     p("spin_r_torque", V::SpinRTorque, "1", 1e2, "ftc_mode 2: LQR weight on the torque").min(1e-12),
     p("opposite_fraction", V::OppositeFraction, "1", 0.0, "ftc_mode 2: thrust of the rotor opposite the failed one, as a fraction of its neighbours' mean (0: stopped)").min(0.0).max(1.0),
     Variable::typed_parameter("land_after_fault", V::LandAfterFault as u32, Type::Boolean, Start::Boolean(false), "After a handled failure, descend at land_rate and touch down"),
     t("land_rate", V::LandRate, "m/s", 0.3, "Descent rate of the emergency landing"),
+    Variable::typed_parameter("n_confirm", V::NConfirm as u32, Type::Integer { min: Some(1), max: Some(10) }, Start::Integer(1), "Consecutive measurements (communication points) a fault level must exceed d_T at before the flag").tunable(),
 ];
 
 static INFO: ModelInfo = ModelInfo {
@@ -243,6 +244,7 @@ pub fn params(io: &Store) -> Params {
             n_trigger: ((io.real(V::TTrigger) / ts) - 1e-9).ceil().max(1.0) as u32,
             cmd_floor: 0.1 * vehicle.hover_thrust(),
             sat_level: io.real(V::SatLevel),
+            n_confirm: io.integer(V::NConfirm).max(1) as u32,
         },
         att: [
             att(V::CPhi, V::VPhi, V::Gamma0Phi, V::Alpha1Phi, V::Alpha2Phi),
@@ -343,7 +345,7 @@ impl Model for QuadFtc {
         let p = params(io);
         let inp = inputs(io, p.body_rates_from_euler);
         let mut c = Controller::new(&p, &inp)?;
-        let ev = c.tick(&p, &inp, t);
+        let ev = c.tick(&p, &inp, t, 0.0);
         log_event(log, ev, t);
         if !finite(&c) {
             return Err("fmi2ExitInitializationMode: the initial outputs are not finite (check the parameters and initial inputs)".into());
@@ -369,7 +371,8 @@ impl Model for QuadFtc {
             if tk > t1 + tol {
                 break;
             }
-            let ev = c.tick(&p, &inp, tk);
+            // The inputs were sampled at t; the first tick of the step is at most Ts later.
+            let ev = c.tick(&p, &inp, tk, (tk - t - p.ts).max(0.0));
             log_event(log, ev, tk);
             self.next_tick += 1;
         }

@@ -128,8 +128,9 @@ impl Controller {
         })
     }
 
-    /// One controller tick at time `t` (sample time p.ts).
-    pub fn tick(&mut self, p: &Params, inp: &Inputs, t: f64) -> Event {
+    /// One controller tick at time `t` (sample time p.ts); `age` is the time since the inputs
+    /// were sampled (they are held over a communication step).
+    pub fn tick(&mut self, p: &Params, inp: &Inputs, t: f64, age: f64) -> Event {
         let v = &p.vehicle;
         let ts = p.ts;
         let omega = v.omega_r(&self.cmd_prev);
@@ -147,7 +148,7 @@ impl Controller {
         let at_max = if p.thrust_limits { self.cmd_prev.map(|f| f >= p.f_max * (1.0 - 1e-9)).into() } else { [false; 4] };
         let at_max: [bool; 4] = at_max;
         let mut event = Event::None;
-        if let Some(j) = self.indicators.update(&p.rule, &f_o, &self.cmd_prev, &at_max) {
+        if let Some(j) = self.indicators.update(&p.rule, &f_o, &self.cmd_prev, &at_max, age == 0.0) {
             self.supervisor.on_flag(j, p.ftc, t);
             event = Event::Detected { rotor: j, level: self.indicators.level[j], reconfigured: self.supervisor.reconfigured().is_some() };
         }

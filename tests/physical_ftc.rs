@@ -95,13 +95,18 @@ fn emergency_landing_touches_down_softly_and_upright() {
 }
 
 #[test]
-fn the_papers_reconfiguration_loses_the_vehicle_with_physical_rotors() {
+fn the_papers_reconfiguration_fails_with_physical_rotors() {
     for kind in [Kind::Scenario1 { rotor: 2, t_fault: 14.0, loss: 1.0 }, Kind::Scenario2 { rotor: 2, t_fault: 14.0 }] {
+        // With the default gains eq. (56) never settles: it wobbles in altitude and drifts.
         let mut e = Experiment::new("mode1_physical", Setting::Physical, kind);
         e.ftc_mode = 1;
         let (_, m) = run(&e);
-        assert!(m.lost, "{kind:?}: eq. (56) with 0 <= F <= F_max must fail");
+        assert!(!m.stable && m.max_alt_drop > 0.3 && m.max_horiz_exc > 1.0, "{kind:?}: eq. (56) with 0 <= F <= F_max must fail: {m:?}");
         assert!(m.min_cmd >= 0.0 && m.max_cmd <= e.f_max, "limits hold even so");
+        // With EQUATIONS.md's working set (set-point filter at 60 rad/s) the vehicle is lost.
+        e.extra.push((Side::Controller, "filter_wn", Value::Real(60.0)));
+        let (_, m) = run(&e);
+        assert!(m.lost, "{kind:?}: with the faster filter eq. (56) loses the vehicle: {m:?}");
     }
 }
 
@@ -111,4 +116,19 @@ fn body_rates_derived_from_euler_angles_work_too() {
     e.extra.push((Side::Controller, "body_rates_source", Value::Integer(1)));
     let (_, m) = run(&e);
     assert_survives(&e, &m, true);
+}
+
+#[test]
+fn longer_communication_steps_fly_both_scenarios_without_false_alarms() {
+    for step in [2e-3, 5e-3] {
+        for kind in [Kind::Scenario1 { rotor: 3, t_fault: 14.0, loss: 1.0 }, Kind::Scenario2 { rotor: 2, t_fault: 14.0 }] {
+            let mut e = Experiment::new(&format!("step{step}_{kind:?}"), Setting::Physical, kind);
+            e.step = step;
+            e.noise = true;
+            let (tr, m) = run(&e);
+            let before: Vec<f64> = tr.time.iter().zip(tr.col("failed_rotor")).filter(|(t, _)| **t < 14.0).map(|(_, f)| *f).collect();
+            assert!(before.iter().all(|&f| f == 0.0), "{}: a flag before the fault", e.name);
+            assert_survives(&e, &m, true);
+        }
+    }
 }

@@ -116,6 +116,8 @@ pub struct Indicators {
     pub level: Vector4<f64>,
     /// consecutive ticks above the threshold
     pub count: [u32; 4],
+    /// fresh measurements (communication points) in the current run above the threshold
+    pub fresh: [u32; 4],
     /// latched flags (until fmi2Reset)
     pub flag: [bool; 4],
     /// first rotor flagged (0..3)
@@ -134,23 +136,30 @@ pub struct IndicatorRule {
     /// with thrust limits: a rotor commanded at F_max whose level exceeds this counts as failed
     /// (it can be neither compensated nor would it reach d_T: EQUATIONS.md); <= 0 disables
     pub sat_level: f64,
+    /// consecutive measurements (communication points) the level must be above the threshold
+    pub n_confirm: u32,
 }
 
 impl Indicators {
     pub fn new() -> Self {
-        Indicators { level: Vector4::zeros(), count: [0; 4], flag: [false; 4], failed: None }
+        Indicators { level: Vector4::zeros(), count: [0; 4], fresh: [0; 4], flag: [false; 4], failed: None }
     }
 
     /// Updates the levels from the lost thrust `f_o` and the previous clamped commands, and
     /// returns the rotor flagged on this tick, if any (the first one flagged is latched).
-    pub fn update(&mut self, rule: &IndicatorRule, f_o: &Vector4<f64>, cmd_prev: &Vector4<f64>, at_max: &[bool; 4]) -> Option<usize> {
+    /// `fresh`: this tick is the first after a new measurement. A flag needs the level above
+    /// the threshold for `n_trigger` ticks and at two consecutive measurements: with
+    /// communication steps longer than Ts the inputs are held, and a manoeuvre can make the
+    /// estimate swing through the threshold between two measurements; a failure persists.
+    pub fn update(&mut self, rule: &IndicatorRule, f_o: &Vector4<f64>, cmd_prev: &Vector4<f64>, at_max: &[bool; 4], fresh: bool) -> Option<usize> {
         let mut new_flag: Option<usize> = None;
         for i in 0..4 {
             // Signed: a rotor that seems to gain thrust is never flagged.
             self.level[i] = f_o[i] / cmd_prev[i].max(rule.cmd_floor);
             let above = self.level[i] > rule.d_t || (rule.sat_level > 0.0 && at_max[i] && self.level[i] > rule.sat_level);
             self.count[i] = if above { self.count[i].saturating_add(1) } else { 0 };
-            if self.count[i] >= rule.n_trigger && !self.flag[i] && self.failed.is_none() {
+            self.fresh[i] = if !above { 0 } else if fresh { self.fresh[i].saturating_add(1) } else { self.fresh[i] };
+            if self.count[i] >= rule.n_trigger && (rule.n_confirm <= 1 || self.fresh[i] >= rule.n_confirm) && !self.flag[i] && self.failed.is_none() {
                 self.flag[i] = true;
                 if new_flag.is_none_or(|j| self.level[i] > self.level[j]) {
                     new_flag = Some(i);
@@ -226,23 +235,42 @@ mod tests {
 
     #[test]
     fn indicator_needs_the_trigger_time_and_latches_the_first_rotor() {
-        let rule = IndicatorRule { d_t: 0.7, n_trigger: 3, cmd_floor: 0.16, sat_level: 0.0 };
+        let rule = IndicatorRule { d_t: 0.7, n_trigger: 3, cmd_floor: 0.16, sat_level: 0.0, n_confirm: 1 };
         let mut ind = Indicators::new();
         let cmd = Vector4::repeat(1.6);
         let f_o = Vector4::new(0.0, 1.5, 0.0, 0.0); // level 0.94 on rotor 2
-        assert_eq!(ind.update(&rule, &f_o, &cmd, &[false; 4]), None);
-        assert_eq!(ind.update(&rule, &f_o, &cmd, &[false; 4]), None);
-        assert_eq!(ind.update(&rule, &f_o, &cmd, &[false; 4]), Some(1));
+        assert_eq!(ind.update(&rule, &f_o, &cmd, &[false; 4], true), None);
+        assert_eq!(ind.update(&rule, &f_o, &cmd, &[false; 4], true), None);
+        assert_eq!(ind.update(&rule, &f_o, &cmd, &[false; 4], true), Some(1));
         let later = Vector4::new(1.5, 1.5, 1.5, 1.5);
         for _ in 0..10 {
-            assert_eq!(ind.update(&rule, &later, &cmd, &[false; 4]), None);
+            assert_eq!(ind.update(&rule, &later, &cmd, &[false; 4], true), None);
         }
         assert_eq!(ind.flag, [false, true, false, false]);
         // A level just below d_T never flags; a negative level (thrust gained) never flags.
         let mut ind = Indicators::new();
         for _ in 0..100 {
-            ind.update(&rule, &Vector4::new(1.1, -3.0, 0.0, 0.0), &cmd, &[false; 4]);
+            ind.update(&rule, &Vector4::new(1.1, -3.0, 0.0, 0.0), &cmd, &[false; 4], true);
         }
         assert_eq!(ind.failed, None);
+    }
+
+    #[test]
+    fn a_flag_needs_two_consecutive_measurements_above_the_threshold() {
+        // 5 ticks per measurement: above for 5 ticks (one measurement), then below: no flag.
+        let rule = IndicatorRule { d_t: 0.7, n_trigger: 1, cmd_floor: 0.16, sat_level: 0.0, n_confirm: 2 };
+        let cmd = Vector4::repeat(1.6);
+        let hi = Vector4::new(0.0, 0.0, 1.5, 0.0);
+        let mut ind = Indicators::new();
+        for k in 0..5 {
+            assert_eq!(ind.update(&rule, &hi, &cmd, &[false; 4], k == 0), None);
+        }
+        ind.update(&rule, &Vector4::zeros(), &cmd, &[false; 4], true);
+        assert_eq!(ind.failed, None);
+        // Above at two consecutive measurements: flagged on the first tick of the second.
+        for k in 0..5 {
+            assert_eq!(ind.update(&rule, &hi, &cmd, &[false; 4], k == 0), None);
+        }
+        assert_eq!(ind.update(&rule, &hi, &cmd, &[false; 4], true), Some(2));
     }
 }
