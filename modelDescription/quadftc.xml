@@ -304,19 +304,19 @@
       <Real unit="kg.m2" min="1e-9" start="0.013"/>
     </ScalarVariable>
     <!-- index 59 -->
-    <ScalarVariable name="b" valueReference="58" description="Thrust coefficient" causality="parameter" variability="fixed">
+    <ScalarVariable name="b" valueReference="58" description="Thrust coefficient (F = b w^2)" causality="parameter" variability="fixed">
       <Real unit="N.s2" min="1e-12" start="3.13e-5"/>
     </ScalarVariable>
     <!-- index 60 -->
-    <ScalarVariable name="d" valueReference="59" description="Drag torque coefficient" causality="parameter" variability="fixed">
+    <ScalarVariable name="d" valueReference="59" description="Drag torque coefficient (tau = d w^2)" causality="parameter" variability="fixed">
       <Real unit="N.m.s2" min="0" start="7.5e-7"/>
     </ScalarVariable>
     <!-- index 61 -->
-    <ScalarVariable name="J_m" valueReference="60" description="Rotor inertia" causality="parameter" variability="fixed">
+    <ScalarVariable name="J_m" valueReference="60" description="Rotor inertia (gyroscopic term)" causality="parameter" variability="fixed">
       <Real unit="kg.m2" min="0" start="6e-5"/>
     </ScalarVariable>
     <!-- index 62 -->
-    <ScalarVariable name="K1" valueReference="61" description="Rotational drag about x (assumed)" causality="parameter" variability="fixed">
+    <ScalarVariable name="K1" valueReference="61" description="Rotational drag about x (assumed: not in the paper)" causality="parameter" variability="fixed">
       <Real unit="N.m.s" min="0" start="0.012"/>
     </ScalarVariable>
     <!-- index 63 -->

@@ -6,7 +6,6 @@
 
 use fmi2_cs::{Category, Log, Model, ModelError, ModelInfo, Start, Store, Type, Variable};
 use nalgebra::Vector3;
-use quadplant::Vehicle;
 use serde::{Deserialize, Serialize};
 
 use crate::control::spin::SpinWeights;
@@ -59,7 +58,7 @@ const fn t(n: &'static str, vr: V, u: &'static str, s: f64, d: &'static str) -> 
     Variable::parameter(n, vr as u32, u, s, d).tunable().min(0.0)
 }
 
-pub static VARIABLES: [Variable; V::NConfirm as usize + 1] = [
+const HEAD: [Variable; V::M as usize] = [
     i("phi", V::Phi, "rad", "Roll angle (ZYX Euler)"),
     i("theta", V::Theta, "rad", "Pitch angle"),
     i("psi", V::Psi, "rad", "Yaw angle (continuous)"),
@@ -113,21 +112,9 @@ pub static VARIABLES: [Variable; V::NConfirm as usize + 1] = [
     b("saturated_2", V::Sat2, "The command of rotor 2 sits at 0 or F_max"),
     b("saturated_3", V::Sat3, "The command of rotor 3 sits at 0 or F_max"),
     b("saturated_4", V::Sat4, "The command of rotor 4 sits at 0 or F_max"),
-    p("m", V::M, "kg", 0.65, "Mass").min(1e-6),
-    p("L", V::L, "m", 0.23, "Arm length").min(1e-6),
-    p("Ix", V::Ix, "kg.m2", 7.5e-3, "Moment of inertia about body x").min(1e-9),
-    p("Iy", V::Iy, "kg.m2", 7.5e-3, "Moment of inertia about body y").min(1e-9),
-    p("Iz", V::Iz, "kg.m2", 1.3e-2, "Moment of inertia about body z").min(1e-9),
-    p("b", V::B, "N.s2", 3.13e-5, "Thrust coefficient").min(1e-12),
-    p("d", V::D, "N.m.s2", 7.5e-7, "Drag torque coefficient").min(0.0),
-    p("J_m", V::Jm, "kg.m2", 6.0e-5, "Rotor inertia").min(0.0),
-    p("K1", V::K1, "N.m.s", 0.012, "Rotational drag about x (assumed)").min(0.0),
-    p("K2", V::K2, "N.m.s", 0.012, "Rotational drag about y (assumed)").min(0.0),
-    p("K3", V::K3, "N.m.s", 0.012, "Rotational drag about z (assumed)").min(0.0),
-    p("K4", V::K4, "N.s/m", 0.01, "Translational drag along x (assumed)").min(0.0),
-    p("K5", V::K5, "N.s/m", 0.01, "Translational drag along y (assumed)").min(0.0),
-    p("K6", V::K6, "N.s/m", 0.01, "Translational drag along z (assumed)").min(0.0),
-    p("g", V::G, "m/s2", 9.81, "Gravity").min(0.0),
+];
+
+const TAIL: [Variable; V::NConfirm as usize - V::G as usize] = [
     p("Ts", V::Ts, "s", 1e-3, "Internal sample time of the controller (observer T)").min(1e-5).max(0.1),
     Variable::typed_parameter("ftc_mode", V::FtcModeP as u32, Type::Integer { min: Some(0), max: Some(2) }, Start::Integer(2), "0: no reconfiguration; 1: the paper's eq. (56) (needs negative thrust); 2: physical FTC, the vehicle spins and its thrust axis is steered"),
     p("F_max", V::FMax, "N", 3.985, "Thrust ceiling per rotor (match the plant's)").min(0.0),
@@ -180,6 +167,8 @@ pub static VARIABLES: [Variable; V::NConfirm as usize + 1] = [
     Variable::typed_parameter("n_confirm", V::NConfirm as u32, Type::Integer { min: Some(1), max: Some(10) }, Start::Integer(1), "Consecutive measurements (communication points) a fault level must exceed d_T at before the flag").tunable(),
 ];
 
+pub static VARIABLES: [Variable; V::NConfirm as usize + 1] = fmi2_cs::concat3(HEAD, quadplant::fmu::vehicle_variables(V::M as u32), TAIL);
+
 static INFO: ModelInfo = ModelInfo {
     model_identifier: "quadftc",
     model_name: "quadftc",
@@ -219,19 +208,7 @@ pub fn params(io: &Store) -> Params {
         sigma: io.real(V::RbfSigma),
         int_max: 1.0,
     };
-    let vehicle = Vehicle {
-        m: io.real(V::M),
-        l: io.real(V::L),
-        ix: io.real(V::Ix),
-        iy: io.real(V::Iy),
-        iz: io.real(V::Iz),
-        b: io.real(V::B),
-        d: io.real(V::D),
-        j_m: io.real(V::Jm),
-        k_rot: v3(io, V::K1, V::K2, V::K3),
-        k_tr: v3(io, V::K4, V::K5, V::K6),
-        g: io.real(V::G),
-    };
+    let vehicle = quadplant::fmu::read_vehicle(io, V::M as u32);
     let ts = io.real(V::Ts);
     Params {
         ts,

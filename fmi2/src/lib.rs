@@ -17,7 +17,7 @@ pub mod xml;
 
 pub use fmi_sys::fmi2 as sys;
 pub use logging::{Category, Log};
-pub use model::{Causality, Initial, Model, ModelError, ModelInfo, Start, Store, Type, Variability, Variable};
+pub use model::{concat3, Causality, Initial, Model, ModelError, ModelInfo, Start, Store, Type, Variability, Variable};
 
 /// The GUID: a UUID (v5) of the model identifier and the whole variable table (names, value
 /// references, types, causality, variability, start values), so it changes with the interface.

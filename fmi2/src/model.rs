@@ -206,6 +206,29 @@ impl Variable {
     }
 }
 
+/// Joins three parts of a variable table at compile time (tables are `static` arrays), so that
+/// parts shared by several models are written once.
+pub const fn concat3<const A: usize, const B: usize, const C: usize, const N: usize>(a: [Variable; A], b: [Variable; B], c: [Variable; C]) -> [Variable; N] {
+    assert!(A + B + C == N && A > 0, "the table's length is the sum of its parts");
+    let mut out = [a[0]; N];
+    let mut i = 0;
+    while i < A {
+        out[i] = a[i];
+        i += 1;
+    }
+    let mut j = 0;
+    while j < B {
+        out[A + j] = b[j];
+        j += 1;
+    }
+    let mut k = 0;
+    while k < C {
+        out[A + B + k] = c[k];
+        k += 1;
+    }
+    out
+}
+
 /// The model-level facts written into modelDescription.xml.
 #[derive(Clone, Copy, Debug)]
 pub struct ModelInfo {

@@ -53,7 +53,7 @@ const fn i(name: &'static str, vr: V, unit: &'static str, d: &'static str) -> Va
     Variable::input(name, vr as u32, unit, d)
 }
 
-pub static VARIABLES: [Variable; 67] = [
+const HEAD: [Variable; 34] = [
     i("F_cmd_1", V::FCmd1, "N", "Thrust command of rotor 1 (+x)"),
     i("F_cmd_2", V::FCmd2, "N", "Thrust command of rotor 2 (-y)"),
     i("F_cmd_3", V::FCmd3, "N", "Thrust command of rotor 3 (-x)"),
@@ -88,21 +88,9 @@ pub static VARIABLES: [Variable; 67] = [
     bool_out("on_ground", V::OnGround, "The vehicle rests on the ground (z = 0)"),
     o("impact_speed", V::ImpactSpeed, "m/s", "Vertical speed at the last touchdown"),
     bool_out("crashed", V::Crashed, "A touchdown faster than crash_speed or tilted more than 60 degrees happened (latched; the flight ends: rotors stop, the vehicle stays down)"),
-    p("m", V::M, "kg", 0.65, "Mass").min(1e-6),
-    p("L", V::L, "m", 0.23, "Arm length").min(1e-6),
-    p("Ix", V::Ix, "kg.m2", 7.5e-3, "Moment of inertia about body x").min(1e-9),
-    p("Iy", V::Iy, "kg.m2", 7.5e-3, "Moment of inertia about body y").min(1e-9),
-    p("Iz", V::Iz, "kg.m2", 1.3e-2, "Moment of inertia about body z").min(1e-9),
-    p("b", V::B, "N.s2", 3.13e-5, "Thrust coefficient (F = b w^2)").min(1e-12),
-    p("d", V::D, "N.m.s2", 7.5e-7, "Drag torque coefficient (tau = d w^2)").min(0.0),
-    p("J_m", V::Jm, "kg.m2", 6.0e-5, "Rotor inertia (gyroscopic term)").min(0.0),
-    p("K1", V::K1, "N.m.s", 0.012, "Rotational drag about x (assumed: not in the paper)").min(0.0),
-    p("K2", V::K2, "N.m.s", 0.012, "Rotational drag about y (assumed)").min(0.0),
-    p("K3", V::K3, "N.m.s", 0.012, "Rotational drag about z (assumed)").min(0.0),
-    p("K4", V::K4, "N.s/m", 0.01, "Translational drag along x (assumed)").min(0.0),
-    p("K5", V::K5, "N.s/m", 0.01, "Translational drag along y (assumed)").min(0.0),
-    p("K6", V::K6, "N.s/m", 0.01, "Translational drag along z (assumed)").min(0.0),
-    p("g", V::G, "m/s2", 9.81, "Gravity").min(0.0),
+];
+
+const TAIL: [Variable; 18] = [
     Variable::typed_parameter("model", V::Model as u32, Type::Integer { min: Some(1), max: Some(2) }, Start::Integer(2), "Equations of motion: 1 = the paper's eq. (1), 2 = rigid body (default)"),
     p("F_max", V::FMax, "N", F_MAX_DEFAULT, "Thrust ceiling per rotor (with thrust_limits)").min(0.0),
     Variable::typed_parameter("thrust_limits", V::ThrustLimits as u32, Type::Boolean, Start::Boolean(true), "true: 0 <= F_i <= F_max (physical); false: unbounded, thrust may be negative (the paper's idealisation)"),
@@ -123,7 +111,49 @@ pub static VARIABLES: [Variable; 67] = [
     Variable::typed_parameter("seed", V::Seed as u32, Type::Integer { min: Some(0), max: None }, Start::Integer(1), "Seed of the sensor noise (same seed, same noise)"),
 ];
 
+pub static VARIABLES: [Variable; 67] = fmi2_cs::concat3(HEAD, vehicle_variables(V::M as u32), TAIL);
+
 const _: () = assert!(VARIABLES.len() == V::Seed as usize + 1);
+
+/// The vehicle parameters m, L, Ix, Iy, Iz, b, d, J_m, K1..K6, g with value references
+/// `first`..`first + 14`: the same variables in the plant's and the controller's tables.
+pub const fn vehicle_variables(first: u32) -> [Variable; 15] {
+    [
+        Variable::parameter("m", first + 0, "kg", 0.65, "Mass").min(1e-6),
+        Variable::parameter("L", first + 1, "m", 0.23, "Arm length").min(1e-6),
+        Variable::parameter("Ix", first + 2, "kg.m2", 7.5e-3, "Moment of inertia about body x").min(1e-9),
+        Variable::parameter("Iy", first + 3, "kg.m2", 7.5e-3, "Moment of inertia about body y").min(1e-9),
+        Variable::parameter("Iz", first + 4, "kg.m2", 1.3e-2, "Moment of inertia about body z").min(1e-9),
+        Variable::parameter("b", first + 5, "N.s2", 3.13e-5, "Thrust coefficient (F = b w^2)").min(1e-12),
+        Variable::parameter("d", first + 6, "N.m.s2", 7.5e-7, "Drag torque coefficient (tau = d w^2)").min(0.0),
+        Variable::parameter("J_m", first + 7, "kg.m2", 6.0e-5, "Rotor inertia (gyroscopic term)").min(0.0),
+        Variable::parameter("K1", first + 8, "N.m.s", 0.012, "Rotational drag about x (assumed: not in the paper)").min(0.0),
+        Variable::parameter("K2", first + 9, "N.m.s", 0.012, "Rotational drag about y (assumed)").min(0.0),
+        Variable::parameter("K3", first + 10, "N.m.s", 0.012, "Rotational drag about z (assumed)").min(0.0),
+        Variable::parameter("K4", first + 11, "N.s/m", 0.01, "Translational drag along x (assumed)").min(0.0),
+        Variable::parameter("K5", first + 12, "N.s/m", 0.01, "Translational drag along y (assumed)").min(0.0),
+        Variable::parameter("K6", first + 13, "N.s/m", 0.01, "Translational drag along z (assumed)").min(0.0),
+        Variable::parameter("g", first + 14, "m/s2", 9.81, "Gravity").min(0.0),
+    ]
+}
+
+/// The vehicle from the parameters of `vehicle_variables(first)`.
+pub fn read_vehicle(io: &Store, first: u32) -> Vehicle {
+    let r = |k: u32| io.real(first + k);
+    Vehicle {
+        m: r(0),
+        l: r(1),
+        ix: r(2),
+        iy: r(3),
+        iz: r(4),
+        b: r(5),
+        d: r(6),
+        j_m: r(7),
+        k_rot: Vector3::new(r(8), r(9), r(10)),
+        k_tr: Vector3::new(r(11), r(12), r(13)),
+        g: r(14),
+    }
+}
 
 static INFO: ModelInfo = ModelInfo {
     model_identifier: "quadplant",
@@ -161,22 +191,6 @@ fn tol(t: f64) -> f64 {
 impl Plant {
     pub fn quad(&self) -> Option<&Quad> {
         self.quad.as_ref()
-    }
-
-    fn vehicle(io: &Store) -> Vehicle {
-        Vehicle {
-            m: io.real(V::M),
-            l: io.real(V::L),
-            ix: io.real(V::Ix),
-            iy: io.real(V::Iy),
-            iz: io.real(V::Iz),
-            b: io.real(V::B),
-            d: io.real(V::D),
-            j_m: io.real(V::Jm),
-            k_rot: Vector3::new(io.real(V::K1), io.real(V::K2), io.real(V::K3)),
-            k_tr: Vector3::new(io.real(V::K4), io.real(V::K5), io.real(V::K6)),
-            g: io.real(V::G),
-        }
     }
 
     fn gauss(&mut self, sigma: f64) -> f64 {
@@ -231,7 +245,7 @@ impl Model for Plant {
     }
 
     fn initialize(&mut self, io: &mut Store, _t: f64, _log: &mut Log) -> Result<(), ModelError> {
-        let vehicle = Self::vehicle(io);
+        let vehicle = read_vehicle(io, V::M as u32);
         let kind = if io.integer(V::Model) == 1 { ModelKind::Paper } else { ModelKind::RigidBody };
         let rotors = Rotors::new(io.real(V::FMax), io.boolean(V::ThrustLimits), io.real(V::MotorTau));
         let pos = Vector3::new(io.real(V::X0), io.real(V::Y0), io.real(V::Z0));
