@@ -285,6 +285,10 @@ impl Model for Plant {
                 }
             }
         }
+        if self.validate().is_err() {
+            // Never a NaN or Inf on an output: the outputs keep their last values.
+            return Err(format!("the plant state is not finite at t = {} (are the inputs physically sensible? F_cmd = {cmd:?})", t + h).into());
+        }
         self.write_outputs(io);
         Ok(())
     }

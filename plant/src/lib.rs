@@ -107,6 +107,9 @@ pub enum Dynamics {
 fn euler_rates_from_body(e: &Vector3<f64>, w: &Vector3<f64>) -> Vector3<f64> {
     let (sp, cp) = e[0].sin_cos();
     let (st, ct) = e[1].sin_cos();
+    // ZYX Euler rates are singular at theta = +-90 degrees (a tumbling vehicle): keep them
+    // finite there rather than emit Inf.
+    let ct = if ct.abs() < 1e-9 { 1e-9f64.copysign(ct) } else { ct };
     let a = w[1] * sp + w[2] * cp;
     Vector3::new(w[0] + a * st / ct, w[1] * cp - w[2] * sp, a / ct)
 }

@@ -267,3 +267,32 @@ fn noise_is_reproducible_by_seed() {
     let n = noisy(7);
     assert!((n[2] - clean[2]).abs() < 5e-3 && n[2] != clean[2]);
 }
+
+#[test]
+fn absurd_inputs_are_an_error_not_a_nan_on_an_output() {
+    let (mut p, mut io) = plant_with(&[(V::Z0, 1.0)], &[]);
+    let before = io.real(V::Z);
+    for vr in [V::FCmd1, V::FCmd2, V::FCmd3, V::FCmd4] {
+        io.set_real(vr, 1e308); // four of them overflow when summed
+    }
+    io.set_boolean(V::ThrustLimits, false);
+    let mut q = Plant::new();
+    let mut l = Logger::silent(&[]);
+    q.initialize(&mut io, 0.0, &mut Log::new(&mut l)).unwrap();
+    let mut failed = false;
+    for k in 0..100 {
+        if q.do_step(&mut io, k as f64 * 1e-3, 1e-3, &mut Log::new(&mut l)).is_err() {
+            failed = true;
+            break;
+        }
+    }
+    assert!(failed, "1e308 N of thrust must be reported");
+    assert!(VARIABLES.iter().filter(|v| matches!(v.ty, fmi2_cs::Type::Real { .. })).all(|v| io.real(v.vr).is_finite()), "no output holds a NaN or Inf");
+    let _ = (before, &mut p);
+}
+
+#[test]
+fn euler_rates_stay_finite_through_the_singularity() {
+    let r = euler_rates_from_body(&Vector3::new(0.1, std::f64::consts::FRAC_PI_2, 0.0), &Vector3::new(0.3, 0.2, 0.1));
+    assert!(r.iter().all(|x| x.is_finite()), "{r}");
+}
