@@ -136,6 +136,30 @@ fn fmu() -> R {
         zip.finish().map_err(|e| e.to_string())?;
         eprintln!("xtask: wrote {}", path.display());
     }
+    ssp(&out)
+}
+
+/// target/fmu/quad_system.ssp (SSP 1.0: SystemStructure.ssd, parameter sets, both FMUs) and
+/// target/fmu/OspSystemStructure.xml (libcosim; its sources are the .fmu files beside it).
+fn ssp(out: &Path) -> R {
+    let stage = out.join("stage/ssp");
+    let _ = fs::remove_dir_all(&stage);
+    run(cargo().args(["run", "--quiet", "--release", "--example", "ssp", "--"]).arg(&stage).arg(out.join("OspSystemStructure.xml")))?;
+    let path = out.join("quad_system.ssp");
+    let f = fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut zip = zip::ZipWriter::new(f);
+    add_file(&mut zip, "SystemStructure.ssd", &stage.join("SystemStructure.ssd"))?;
+    let mut ssv: Vec<_> = fs::read_dir(stage.join("resources")).map_err(|e| e.to_string())?.flatten().map(|e| e.path()).collect();
+    ssv.sort();
+    for p in ssv {
+        let name = p.file_name().unwrap().to_string_lossy().to_string();
+        add_file(&mut zip, &format!("resources/{name}"), &p)?;
+    }
+    for id in ["quadftc", "quadplant"] {
+        add_file(&mut zip, &format!("resources/{id}.fmu"), &out.join(format!("{id}.fmu")))?;
+    }
+    zip.finish().map_err(|e| e.to_string())?;
+    eprintln!("xtask: wrote {} and {}", path.display(), out.join("OspSystemStructure.xml").display());
     Ok(())
 }
 
