@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="quadftc" guid="{4862e2b0-caa1-5e31-a010-1c02dcd151e5}" description="Quadcopter fault diagnosis (adaptive sliding-mode Thau observer) and fault-tolerant control (adaptive sliding-mode attitude control with RBF, PID position control, reconfiguration after a total rotor loss) after Nguyen &amp; Hong, Energies 2019, 12(6), 1139" author="quadftc developers" version="0.1.0" generationTool="quadftc fmi2-cs" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="2.0" modelName="quadftc" guid="{ed82462d-7a84-566b-9f7c-6677c480e828}" description="Quadcopter fault diagnosis (adaptive sliding-mode Thau observer) and fault-tolerant control (adaptive sliding-mode attitude control with RBF, PID position control, reconfiguration after a total rotor loss) after Nguyen &amp; Hong, Energies 2019, 12(6), 1139" author="quadftc developers" version="0.1.0" generationTool="quadftc fmi2-cs" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="quadftc" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -513,7 +513,7 @@
     </ScalarVariable>
     <!-- index 111 -->
     <ScalarVariable name="filter_wn" valueReference="110" description="Natural frequency of the attitude set-point filter" causality="parameter" variability="tunable">
-      <Real unit="rad/s" min="0" start="30"/>
+      <Real unit="rad/s" min="0" start="20"/>
     </ScalarVariable>
     <!-- index 112 -->
     <ScalarVariable name="spin_q_rate" valueReference="111" description="ftc_mode 2: LQR weight on the body rates p, q" causality="parameter" variability="fixed">

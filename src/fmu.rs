@@ -157,7 +157,7 @@ const TAIL: [Variable; V::NConfirm as usize - V::G as usize] = [
     t("Ki_y", V::KiY, "1/s3", 0.5, "Position PID Ki, y"),
     t("Ki_z", V::KiZ, "1/s3", 12.0, "Position PID Ki, z"),
     t("tilt_max", V::TiltMax, "rad", 0.5, "Largest tilt the position loop asks for").max(1.4),
-    t("filter_wn", V::FilterWn, "rad/s", 30.0, "Natural frequency of the attitude set-point filter"),
+    t("filter_wn", V::FilterWn, "rad/s", 20.0, "Natural frequency of the attitude set-point filter"),
     p("spin_q_rate", V::SpinQRate, "1", 1.0, "ftc_mode 2: LQR weight on the body rates p, q").min(0.0),
     p("spin_q_dir", V::SpinQDir, "1", 1e3, "ftc_mode 2: LQR weight on the thrust-direction error n_x, n_y").min(0.0),
     p("spin_r_torque", V::SpinRTorque, "1", 1e2, "ftc_mode 2: LQR weight on the torque").min(1e-12),

@@ -97,11 +97,12 @@ fn emergency_landing_touches_down_softly_and_upright() {
 #[test]
 fn the_papers_reconfiguration_fails_with_physical_rotors() {
     for kind in [Kind::Scenario1 { rotor: 2, t_fault: 14.0, loss: 1.0 }, Kind::Scenario2 { rotor: 2, t_fault: 14.0 }] {
-        // With the default gains eq. (56) never settles: it wobbles in altitude and drifts.
+        // With the default gains eq. (56) cannot hold the vehicle: it runs away horizontally
+        // (DESIGN's "lost" looks at the altitude only).
         let mut e = Experiment::new("mode1_physical", Setting::Physical, kind);
         e.ftc_mode = 1;
         let (_, m) = run(&e);
-        assert!(!m.stable && m.max_alt_drop > 0.3 && m.max_horiz_exc > 1.0, "{kind:?}: eq. (56) with 0 <= F <= F_max must fail: {m:?}");
+        assert!(m.max_horiz_exc > 1.0 && m.mean_horiz_err_last10 > 1.0 && m.max_tilt_deg > 30.0, "{kind:?}: eq. (56) with 0 <= F <= F_max must fail: {m:?}");
         assert!(m.min_cmd >= 0.0 && m.max_cmd <= e.f_max, "limits hold even so");
         // With EQUATIONS.md's working set (set-point filter at 60 rad/s) the vehicle is lost.
         e.extra.push((Side::Controller, "filter_wn", Value::Real(60.0)));

@@ -93,7 +93,7 @@ def test_physical_scenarios_with_the_physical_ftc(kind):
 def test_the_papers_reconfiguration_fails_with_physical_rotors():
     e = Experiment("scenario1", setting="physical", ftc_mode=1)
     m = metrics(e, e.run())
-    assert not m["stable"] and m["alt_drop"] > 0.3 and m["horiz_max"] > 1.0, m
+    assert m["horiz_max"] > 1.0 and m["horiz_mean_last10"] > 1.0 and m["tilt_max"] > 30.0, m  # runs away
     e = Experiment("scenario1", setting="physical", ftc_mode=1, extra={("ctrl", "filter_wn"): 60.0})
     assert metrics(e, e.run())["lost"]
 

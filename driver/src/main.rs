@@ -49,7 +49,9 @@ fn outcome(e: &Experiment, tr: &quadsim::Trace, m: &Metrics) -> String {
     if landing {
         return if tr.col("crashed")[last] != 0.0 { "crashed".into() } else if tr.col("on_ground")[last] != 0.0 { format!("landed at {:.2} m/s", tr.col("impact_speed")[last]) } else { "airborne".into() };
     }
-    (if m.lost { "lost" } else if m.stable { "stable" } else { "unstable" }).into()
+    // DESIGN's "stable" and "lost" look at the altitude only; a vehicle that holds altitude but
+    // ends more than 1 m off its reference has not been held either.
+    (if m.lost { "lost" } else if m.mean_horiz_err_last10 > 1.0 { "runs away" } else if m.stable { "stable" } else { "unstable" }).into()
 }
 
 fn fmt(x: Option<f64>, scale: f64, unit: &str) -> String {
