@@ -139,14 +139,13 @@ impl Controller {
         // --- Section 3.1: fault diagnosis, with the wrench the rotors were commanded to give.
         let w = self.alloc.wrench(&self.cmd_prev);
         let u_obs = Vector4::new(w[1], w[2], w[3], w[0]);
-        let xi = known_accelerations(v, &e, &de, omega);
+        let xi = known_accelerations(v, &de, omega);
         // z row: gravity, the thrust tilt and the drag (the paper linearises at hover).
         let tilt = e[0].cos() * e[1].cos();
         let delta = Vector4::new(xi[0], xi[1], xi[2], -v.g + (w[0] * (tilt - 1.0) - v.k_tr[2] * inp.vel[2]) / v.m);
         self.observer.step(&self.obs_gains, &observer_y(inp), &u_obs, &delta, ts);
         let f_o = fdi::lost_thrust(&self.alloc.e_inv, &self.observer.f_hat);
-        let at_max = if p.thrust_limits { self.cmd_prev.map(|f| f >= p.f_max * (1.0 - 1e-9)).into() } else { [false; 4] };
-        let at_max: [bool; 4] = at_max;
+        let at_max: [bool; 4] = if p.thrust_limits { self.cmd_prev.map(|f| f >= p.f_max * (1.0 - 1e-9)).into() } else { [false; 4] };
         let mut event = Event::None;
         if let Some(j) = self.indicators.update(&p.rule, &f_o, &self.cmd_prev, &at_max, age == 0.0) {
             self.supervisor.on_flag(j, p.ftc, t);
@@ -241,8 +240,7 @@ pub fn observer_y(inp: &Inputs) -> V8 {
 
 /// The known parts of the angular accelerations in eq. (1): gyroscopic terms and drag, divided
 /// by the inertias (xi of eq. 46, and delta of the observer).
-pub fn known_accelerations(v: &Vehicle, e: &Vector3<f64>, de: &Vector3<f64>, omega: f64) -> Vector3<f64> {
-    let _ = e;
+pub fn known_accelerations(v: &Vehicle, de: &Vector3<f64>, omega: f64) -> Vector3<f64> {
     Vector3::new(
         ((v.iy - v.iz) * de[1] * de[2] - v.j_m * de[1] * omega - v.k_rot[0] * de[0]) / v.ix,
         ((v.iz - v.ix) * de[0] * de[2] + v.j_m * de[0] * omega - v.k_rot[1] * de[1]) / v.iy,

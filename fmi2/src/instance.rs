@@ -482,8 +482,7 @@ getter!(get_boolean, "fmi2GetBoolean", sys::fmi2Boolean, "Boolean", |inst, vr| i
 getter!(get_string, "fmi2GetString", sys::fmi2String, "String", |inst, vr| inst.store.strings[vr as usize].as_ptr());
 
 /// Checks every (vr, value) of a setter call before any is applied, so an error changes nothing.
-fn check_set<M: Model, T: Copy>(inst: &Instance<M>, fname: &str, vrs: &[u32], vals: &[T], ty: &str, valid: impl Fn(&Variable, T) -> Result<(), String>) -> Result<(), String> {
-    let _ = fname;
+fn check_set<M: Model, T: Copy>(inst: &Instance<M>, vrs: &[u32], vals: &[T], ty: &str, valid: impl Fn(&Variable, T) -> Result<(), String>) -> Result<(), String> {
     lookup(inst, vrs, ty)?;
     for (&vr, &x) in vrs.iter().zip(vals) {
         let v = inst.variable(vr).expect("looked up");
@@ -507,7 +506,7 @@ pub unsafe fn set_real<M: Model>(c: sys::fmi2Component, vr: *const sys::fmi2Valu
     guard::<M>(c, Func::SetVariable, "fmi2SetReal", |inst| {
         let vrs = slice(vr, nvr, "vr")?;
         let vals = slice(value, nvr, "value")?;
-        check_set(inst, "fmi2SetReal", vrs, vals, "Real", |v, x: f64| {
+        check_set(inst, vrs, vals, "Real", |v, x: f64| {
             if !x.is_finite() {
                 return Err(format!("the value {x} is not finite"));
             }
@@ -532,7 +531,7 @@ pub unsafe fn set_integer<M: Model>(c: sys::fmi2Component, vr: *const sys::fmi2V
     guard::<M>(c, Func::SetVariable, "fmi2SetInteger", |inst| {
         let vrs = slice(vr, nvr, "vr")?;
         let vals = slice(value, nvr, "value")?;
-        check_set(inst, "fmi2SetInteger", vrs, vals, "Integer", |v, x: i32| {
+        check_set(inst, vrs, vals, "Integer", |v, x: i32| {
             if let Type::Integer { min, max } = v.ty {
                 if min.is_some_and(|m| x < m) || max.is_some_and(|m| x > m) {
                     return Err(format!("the value {x} is outside [{}, {}]", min.unwrap_or(i32::MIN), max.unwrap_or(i32::MAX)));
@@ -554,7 +553,7 @@ pub unsafe fn set_boolean<M: Model>(c: sys::fmi2Component, vr: *const sys::fmi2V
     guard::<M>(c, Func::SetVariable, "fmi2SetBoolean", |inst| {
         let vrs = slice(vr, nvr, "vr")?;
         let vals = slice(value, nvr, "value")?;
-        check_set(inst, "fmi2SetBoolean", vrs, vals, "Boolean", |_, x: i32| {
+        check_set(inst, vrs, vals, "Boolean", |_, x: i32| {
             if x == 0 || x == 1 {
                 Ok(())
             } else {
@@ -575,7 +574,7 @@ pub unsafe fn set_string<M: Model>(c: sys::fmi2Component, vr: *const sys::fmi2Va
     guard::<M>(c, Func::SetVariable, "fmi2SetString", |inst| {
         let vrs = slice(vr, nvr, "vr")?;
         let vals = slice(value, nvr, "value")?;
-        check_set(inst, "fmi2SetString", vrs, vals, "String", |_, p: sys::fmi2String| {
+        check_set(inst, vrs, vals, "String", |_, p: sys::fmi2String| {
             if p.is_null() {
                 Err("the value is a NULL string".to_string())
             } else {
