@@ -1,4 +1,8 @@
-//! Shared by the closed-loop integration tests: the packaged FMUs and one experiment run.
+//! Shared by the closed-loop integration tests: the packaged FMUs and one experiment run, and
+//! an in-process closed loop through the runtime layer (inproc).
+#![allow(dead_code)]
+
+pub mod inproc;
 
 use std::path::PathBuf;
 
