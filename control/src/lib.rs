@@ -66,6 +66,11 @@ pub struct Config {
     /// ftc_mode 2 with thrust limits: partial losses flown on four rotors, the spin mode only
     /// when what remains cannot hold the vehicle
     pub partial_losses: bool,
+    /// The plant's rotors give the body the reaction torque -J_m dOmega/dt of their speed
+    /// changes (every real rotor does; the paper's eq. 1 leaves it out): the observer models it
+    /// and the yaw loop's command is shaped so that drag and reaction together give the torque
+    /// asked for (`yaw_reaction_time`).
+    pub rotor_reaction: bool,
 }
 
 impl Config {
@@ -85,7 +90,52 @@ impl Config {
     pub fn delayed(&self) -> bool {
         self.comm_step > 1.5 * self.ts
     }
+
+    /// The step the plant holds each command for: comm_step, or Ts.
+    pub fn hold(&self) -> f64 {
+        self.comm_step.max(self.ts)
+    }
+
+    /// The lag the attitude and position loops see with the motor lead (`motor_lead`): the
+    /// rotors' lag told shortened MOTOR_LEAD times (0 without a lag).
+    pub fn lag_seen(&self) -> f64 {
+        self.motor_tau / MOTOR_LEAD
+    }
+
+    /// The motor lead's gain G: a command f = f_prod + G (f_wanted - f_prod), held for a step h,
+    /// moves the produced thrust as a rotor of lag motor_tau / MOTOR_LEAD would,
+    /// G = (1 - exp(-h / lag_seen)) / (1 - exp(-h / motor_tau)); 1 without a lag.
+    pub fn motor_lead(&self) -> f64 {
+        if self.motor_tau > 0.0 {
+            let h = self.hold();
+            (-(-h / self.lag_seen()).exp_m1()) / (-(-h / self.motor_tau).exp_m1())
+        } else {
+            1.0
+        }
+    }
+
+    /// Whether the attitude gains are those of a delayed loop (delayed_gains): at long steps, or
+    /// with a motor lag.
+    pub fn delayed_attitude(&self) -> bool {
+        self.long_steps() || self.motor_tau > 0.0
+    }
+
+    /// T_r = J_m / (2 d Omega_hover): a change dU of the rotors' drag torque about z comes with
+    /// the reaction impulse T_r dU of the speed change it takes (U = -d sum s_i Omega_i^2 and
+    /// the reaction -J_m sum s_i Omega_i' linearised at hover: both push the same way). About
+    /// 0.17 s, so the reaction dominates the yaw response of fast rotors: the body torque is
+    /// U + T_r U', a lead whose gain T_r / motor_tau at high frequency makes a yaw loop designed
+    /// on Iz psi'' = U ring and diverge at small lags (docs/ftc_real_motors.md).
+    pub fn yaw_reaction_time(&self) -> f64 {
+        let v = &self.vehicle;
+        v.j_m / (2.0 * v.d * (v.hover_thrust() / v.b).sqrt())
+    }
 }
+
+/// How many times the motor lead shortens the rotors' lag told (Config::motor_lead). Its
+/// command overshoots the wanted thrust by up to this factor on a step, which the limits clip;
+/// 3 shortens a 50 ms lag to 17 ms, within what the rate loops' margin tolerates.
+pub const MOTOR_LEAD: f64 = 3.0;
 
 /// At communication steps of 3 Ts and more: consecutive fresh measurements the partial-loss rule
 /// needs above its level.
@@ -224,6 +274,9 @@ pub struct Controller {
     pub eta: f64,
     /// four-rotor mode: the last tick's yaw torque could not be given
     pub yaw_given_up: bool,
+    /// rotor_reaction: the rotors' drag torque about z of the last command (the state of the
+    /// yaw command's shaping filter)
+    pub yaw_drag: f64,
     /// spin-mode gain schedules, one per failed rotor (computed at initialization, ftc_mode 2)
     pub spin: Vec<Schedule>,
     /// emergency landing: altitude and time where the descent started
@@ -266,6 +319,7 @@ impl Controller {
             escalate_count: 0,
             eta: 1.0,
             yaw_given_up: false,
+            yaw_drag: 0.0,
             spin,
             landing: None,
             out: Outputs::default(),
@@ -432,6 +486,18 @@ impl Controller {
         eta >= r.eta_min && 2.0 * self.cfg.f_max * (1.0 + eta) >= (1.0 + r.margin) * v.m * v.g
     }
 
+    /// The fraction of its thrust each rotor gives as the supervisor handles it: 0 for a rotor
+    /// reconfigured around, the estimated effectiveness for one flown in the four-rotor mode.
+    pub fn thrust_left(&self, g: &Gains) -> Vector4<f64> {
+        let mut left = Vector4::repeat(1.0);
+        if let Some(j) = self.supervisor.reconfigured() {
+            left[j] = 0.0;
+        } else if let Some(j) = self.supervisor.partial() {
+            left[j] = self.eta.max(g.partial.eta_min).clamp(0.0, 1.0);
+        }
+        left
+    }
+
     /// One controller tick (sample time Ts); `age` is the time since the inputs were sampled
     /// (they are held over a communication step).
     pub fn tick(&mut self, g: &Gains, inp: &Inputs, age: f64) -> Event {
@@ -451,6 +517,10 @@ impl Controller {
             self.applied = self.cmd_prev;
             self.f_prod_sample = self.f_prod;
         }
+        // The rotors' speeds follow the thrust they give: a rotor handled as failed at what is
+        // left of it (the plant's loss scales the thrust, and its speed with it).
+        let left = self.thrust_left(g);
+        let omega_before = v.omega_r(&self.f_prod.component_mul(&left));
         if p.motor_tau > 0.0 {
             self.f_prod += (self.applied - self.f_prod) * (1.0 - (-ts / p.motor_tau).exp());
         } else {
@@ -458,13 +528,18 @@ impl Controller {
         }
         let f_prod = self.f_prod;
         let omega = v.omega_r(&f_prod);
+        // The reaction of the modelled speed change on the body, -J_m dOmega/dt about z (a jump
+        // when the lag is not told: the plant spreads the same impulse over its own lag).
+        let reaction =
+            if p.rotor_reaction { -v.j_m * (v.omega_r(&f_prod.component_mul(&left)) - omega_before) / ts } else { 0.0 };
         let (e, de) = (inp.euler, inp.euler_rates);
 
         // --- Section 3.1: fault diagnosis, with the wrench the rotors give if healthy.
         let w = self.alloc.wrench(&f_prod);
         let u_obs = Vector4::new(w[1], w[2], w[3], w[0]);
         let xi = known_accelerations(v, &de, omega);
-        let delta = fdi::known_term(v, &xi, &e, inp.vel[2], w[0]);
+        let mut delta = fdi::known_term(v, &xi, &e, inp.vel[2], w[0]);
+        delta[2] += reaction / v.iz;
         let y = observer_y(inp);
         // Multi-rate fault estimate: the observer of eq. (19) corrects every tick (with the
         // measurement held between communication points, as before: its gains, 425 1/s in
@@ -564,7 +639,11 @@ impl Controller {
             let eta = (1.0 - loe[j]).clamp(0.0, 1.0);
             self.eta += (eta - self.eta) * (ts / pr.eta_filter.max(ts)).min(1.0);
             self.escalate_count = if self.holds(g, self.eta) { 0 } else { self.escalate_count.saturating_add(1) };
-            if self.escalate_count >= pr.n_escalate {
+            // The rule of the flag still applies: eq. (5)'s level past d_T with the torque estimate
+            // past total_level is a total loss (a flag a tick or two early reads it still rising).
+            let total_level = if long_steps { 0.95 } else { pr.total_level };
+            let total = self.indicators.level[j] > g.rule.d_t && loe[j] >= total_level;
+            if total || self.escalate_count >= pr.n_escalate {
                 self.supervisor.escalate(t);
                 event = Event::Escalated { rotor: j, eta: self.eta };
             }
@@ -654,12 +733,23 @@ impl Controller {
                 // adaptation is frozen, so that a yaw error the rotors cannot correct never winds
                 // the integrators up.
                 let adapt = !(a == 2 && partial.is_some());
-                let ga = if p.long_steps() { delayed_gains(&g.att[a], &p, a == 2) } else { g.att[a] };
-                if p.long_steps() {
+                let ga = if p.delayed_attitude() { delayed_gains(&g.att[a], &p, a == 2) } else { g.att[a] };
+                if p.delayed_attitude() {
                     self.asmc[a].gamma = self.asmc[a].gamma.min(ga.gamma_max);
                 }
                 u[a + 1] = self.asmc[a].step(&ga, e[a], de[a], f.x, f.dx, f.ddx, xi[a], 1.0 / inertia[a], ts, adapt);
             }
+            // The rotors' reaction: the body gets U + T_r U' from a drag torque U, so the drag
+            // torque commanded follows the yaw torque asked for through a first-order filter of
+            // time constant T_r (U + T_r U' = asked), from the drag torque the last command gave
+            // (so a yaw torque the rotors could not give does not wind it up). u keeps what the
+            // yaw loop asked for.
+            let mut u_alloc = u;
+            if p.rotor_reaction && reconf.is_none() {
+                let a = 1.0 - (-ts / p.yaw_reaction_time()).exp();
+                u_alloc[3] = self.yaw_drag + (u[3] - self.yaw_drag) * a;
+            }
+            let u = u_alloc;
             // --- Allocation: eq. (2) inverse, or eq. (56) for the failed rotor, or with
             // priorities around a partially failed rotor: produced thrusts within what each rotor
             // can give, and the failed rotor's command its share over its effectiveness.
@@ -682,6 +772,22 @@ impl Controller {
             }
         };
         let raw = if touched_down { Vector4::zeros() } else { raw };
+        let limit = |f: &Vector4<f64>| if p.thrust_limits { f.map(|x| x.clamp(0.0, p.f_max)) } else { *f };
+        // The drag torque the rotors are meant to give (the partially failed rotor at its
+        // effectiveness), before the lead.
+        let mut given = limit(&raw);
+        if let (None, Some(j)) = (reconf, partial) {
+            given[j] *= self.eta.max(g.partial.eta_min).clamp(1e-3, 1.0);
+        }
+        self.yaw_drag = self.alloc.wrench(&given)[3];
+        // The motor lead (lag told, outside the spin mode, whose LQR has the rotors' states): the
+        // command that moves the modelled produced thrust towards the wanted one as a rotor
+        // MOTOR_LEAD times faster would (Config::motor_lead).
+        let raw = if p.motor_tau > 0.0 && !spin_mode && !touched_down {
+            self.f_prod + (raw - self.f_prod) * p.motor_lead()
+        } else {
+            raw
+        };
         let mut f_cmd = raw;
         let mut saturated = [false; 4];
         if p.thrust_limits {
@@ -737,10 +843,16 @@ pub const YAW_REACTION_MARGIN: f64 = 0.5;
 /// loop of gain K T_r with a step of delay, which oscillates beyond ~0.5 (whether the lag is told
 /// or not: the plant's rotors have one). The yaw gain is also kept below 0.5 / T_r.
 pub fn delayed_gains(k: &control::AsmcGains, cfg: &Config, yaw: bool) -> control::AsmcGains {
-    let td = 1.5 * cfg.comm_step + cfg.motor_tau;
+    let td = 1.5 * cfg.hold() + cfg.lag_seen();
     let v = &cfg.vehicle;
     let t_r = v.j_m / (2.0 * v.d * (v.hover_thrust() / v.b).sqrt());
-    let k_max = if yaw { (ATT_DELAY_MARGIN / td).min(YAW_REACTION_MARGIN / t_r) } else { ATT_DELAY_MARGIN / td };
+    // With rotor_reaction the yaw command is shaped for the reaction (Controller::tick), and the
+    // yaw loop is again one of Iz psi'' = U.
+    let k_max = if yaw && !cfg.rotor_reaction {
+        (ATT_DELAY_MARGIN / td).min(YAW_REACTION_MARGIN / t_r)
+    } else {
+        ATT_DELAY_MARGIN / td
+    };
     let mut k = *k;
     if k.c > k_max {
         let r = k_max / k.c;

@@ -210,7 +210,7 @@
       <Real unit="s" min="0" start="0"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="rotor_reaction" valueReference="38" description="With motor_tau &gt; 0: the reaction torque -J_m dOmega/dt of the rotors&apos; speed changes acts on the body about z (a lagging rotor is a rotor that accelerates)" causality="parameter" variability="fixed">
+    <ScalarVariable name="rotor_reaction" valueReference="38" description="The reaction torque -J_m dOmega/dt of the rotors&apos; speed changes acts on the body about z (with motor_tau = 0 the speeds change within a sub-step and exchange the same momentum); false: the paper&apos;s eq. 1, without it" causality="parameter" variability="fixed">
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 40 -->

@@ -294,15 +294,13 @@ impl Quad {
         let v = self.vehicle;
         let before = self.rotors.thrust(&self.rotors.lagged, loss, offset);
         let f = self.rotors.produce(cmd, loss, offset, h);
-        // A lagging rotor is a rotor whose speed changes: the change of its angular momentum
-        // J_m w_i reacts on the body about z (I w' + J_m Omega' e3 = tau - w x h). Without a
-        // lag the speeds jump and the term is left out, as before. The loss or offset changing
-        // is not a motor acceleration: both thrusts are taken with this sub-step's loss.
-        let tau_z = if self.rotors.tau > 0.0 && self.rotors.reaction {
-            -v.j_m * (v.omega_r(&f) - v.omega_r(&before)) / h
-        } else {
-            0.0
-        };
+        // A rotor whose speed changes exchanges angular momentum with the body: the change of
+        // J_m w_i reacts on it about z (I w' + J_m Omega' e3 = tau - w x h). Without a lag the
+        // speeds reach the command within the sub-step and the same momentum J_m dOmega is
+        // exchanged there, so the plant is continuous in motor_tau at 0 (rotor_reaction off:
+        // the paper's eq. 1). The loss or offset changing is not a motor acceleration: both
+        // thrusts are taken with this sub-step's loss.
+        let tau_z = if self.rotors.reaction { -v.j_m * (v.omega_r(&f) - v.omega_r(&before)) / h } else { 0.0 };
         if self.ground.enabled && self.ground.on_ground {
             // Resting on the ground: it lifts off only when thrust beats weight.
             let lift = f.sum() * self.dyn_.thrust_axis()[2];

@@ -13,7 +13,7 @@ pub struct Rotors {
     pub f_max: f64,
     pub limits: bool,
     pub tau: f64,
-    /// With a lag: the rotors' reaction to their own speed changes acts on the body (Quad::substep)
+    /// The rotors' reaction to their own speed changes acts on the body (Quad::substep)
     pub reaction: bool,
     /// The lagged command (equal to the command when tau = 0).
     pub lagged: Vector4<f64>,

@@ -22,7 +22,7 @@ pub struct SimConfig {
     pub f_max: f64,
     pub thrust_limits: bool,
     pub motor_tau: f64,
-    /// With motor_tau > 0: the reaction torque of the rotors' speed changes (Quad::substep)
+    /// The reaction torque of the rotors' speed changes (Quad::substep; false: the paper's eq. 1)
     pub rotor_reaction: bool,
     pub pos0: Vector3<f64>,
     pub psi0: f64,

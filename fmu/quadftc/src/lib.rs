@@ -350,6 +350,15 @@ variable_table! { V, OWN;
         "Time constant of the rotors' first-order lag: set it to your plant's motor time constant. Every loop then \
          uses the modelled produced thrust, and the spin-mode LQR is designed with the rotors' states (0: no lag)"
     ).min(0.0).max(1.0),
+    RotorReaction = Variable::typed_parameter(
+        "rotor_reaction",
+        RotorReaction,
+        Type::Boolean,
+        Start::Boolean(true),
+        "The plant's rotors give the body the reaction torque -J_m dOmega/dt of their speed changes, as real \
+         rotors do: the observer models it and the yaw command is shaped for it. Set false for a plant without \
+         it (the paper's eq. 1)"
+    ),
     CommStep = Variable::parameter(
         "comm_step",
         CommStep,
@@ -533,6 +542,7 @@ pub fn config(io: &Store) -> Config {
         },
         spin_aug_r_min: io.real(V::SpinAugRMin),
         partial_losses: io.boolean(V::PartialLosses),
+        rotor_reaction: io.boolean(V::RotorReaction),
     }
 }
 

@@ -146,8 +146,9 @@ variable_table! { V, OWN;
         RotorReaction,
         Type::Boolean,
         Start::Boolean(true),
-        "With motor_tau > 0: the reaction torque -J_m dOmega/dt of the rotors' speed changes acts on the body \
-         about z (a lagging rotor is a rotor that accelerates)"
+        "The reaction torque -J_m dOmega/dt of the rotors' speed changes acts on the body about z (with \
+         motor_tau = 0 the speeds change within a sub-step and exchange the same momentum); false: the paper's \
+         eq. 1, without it"
     ),
     FaultRotor = Variable::typed_parameter(
         "fault_rotor",
