@@ -24,7 +24,7 @@ use serde::{Deserialize, Serialize};
 use allocation::Allocation;
 use control::spin::{self, Schedule, SpinWeights};
 use control::{Asmc, AsmcGains, PositionGains, PositionPid, SecondOrderFilter};
-use fdi::{IndicatorRule, Indicators, Observer, ObserverGains, V8};
+use fdi::{IndicatorRule, Indicators, Observer, ObserverGains, StepResidual, V8};
 use supervisor::{FtcMode, Supervisor};
 
 /// The fixed configuration: what the matrices and tables are built from at initialization
@@ -136,6 +136,11 @@ impl Config {
 /// command overshoots the wanted thrust by up to this factor on a step, which the limits clip;
 /// 3 shortens a 50 ms lag to 17 ms, within what the rate loops' margin tolerates.
 pub const MOTOR_LEAD: f64 = 3.0;
+
+/// At long communication steps the fault estimate is also taken under a lag this much longer
+/// than told (Controller::tick): the users' plants have motors of 20 to 60 ms, whether the
+/// controller is told or not [s].
+pub const LAG_DOUBT: f64 = 0.02;
 
 /// At communication steps of 3 Ts and more: consecutive fresh measurements the partial-loss rule
 /// needs above its level.
@@ -259,10 +264,12 @@ pub struct Controller {
     pub f_prod_sample: Vector4<f64>,
     /// the fault as the observer's equivalent output injection
     pub f_eq: Vector4<f64>,
-    /// the observer's measurement predicted over the current communication step
-    pub y_pred: V8,
-    /// the fault from the residual of the last communication step
-    pub f_step: Vector4<f64>,
+    /// the step-residual estimate with the modelled produced thrust (fdi::StepResidual)
+    pub step_est: StepResidual,
+    /// produced thrust under the doubted lag, motor_tau + LAG_DOUBT
+    pub f_prod_doubt: Vector4<f64>,
+    /// the step-residual estimate with f_prod_doubt
+    pub step_doubt: StepResidual,
     /// ticks in the current and in the last complete communication step
     pub step_ticks: u32,
     pub last_step_ticks: u32,
@@ -311,8 +318,9 @@ impl Controller {
             f_prod: if p.thrust_limits { hover.map(|f| f.min(p.f_max)) } else { hover },
             f_prod_sample: if p.thrust_limits { hover.map(|f| f.min(p.f_max)) } else { hover },
             f_eq: Vector4::zeros(),
-            y_pred: observer_y(inp),
-            f_step: Vector4::zeros(),
+            step_est: StepResidual::new(&observer_y(inp)),
+            f_prod_doubt: if p.thrust_limits { hover.map(|f| f.min(p.f_max)) } else { hover },
+            step_doubt: StepResidual::new(&observer_y(inp)),
             step_ticks: 0,
             last_step_ticks: 0,
             partial_count: [0; 4],
@@ -431,8 +439,10 @@ impl Controller {
             return Err("an output or the previous command is not finite".into());
         }
         // The real-motor states: finite, the effectiveness in [0, 1].
-        let motor = [self.applied, self.f_prod, self.f_prod_sample, self.f_eq, self.f_step, o.loe];
-        let finite_motor = motor.iter().flat_map(|x| x.iter()).chain(self.y_pred.iter()).all(|x| x.is_finite());
+        let motor = [self.applied, self.f_prod, self.f_prod_sample, self.f_eq, self.f_prod_doubt, o.loe];
+        let finite_motor = motor.iter().flat_map(|x| x.iter()).all(|x| x.is_finite())
+            && self.step_est.is_finite()
+            && self.step_doubt.is_finite();
         if !finite_motor || !(0.0..=1.0).contains(&self.eta) {
             return Err("a state of the motor model, the step estimate or the four-rotor mode is not finite".into());
         }
@@ -527,6 +537,8 @@ impl Controller {
             self.f_prod = self.applied;
         }
         let f_prod = self.f_prod;
+        let doubt = p.motor_tau + LAG_DOUBT;
+        self.f_prod_doubt += (self.applied - self.f_prod_doubt) * (1.0 - (-ts / doubt).exp());
         let omega = v.omega_r(&f_prod);
         // The reaction of the modelled speed change on the body, -J_m dOmega/dt about z (a jump
         // when the lag is not told: the plant spreads the same impulse over its own lag).
@@ -543,26 +555,21 @@ impl Controller {
         let y = observer_y(inp);
         // Multi-rate fault estimate: the observer of eq. (19) corrects every tick (with the
         // measurement held between communication points, as before: its gains, 425 1/s in
-        // roll, are beyond what a 20 ms sampling carries). Beside it the measurement is
-        // predicted over each step from the last one with the input the plant held and the
-        // last estimate, and at the next measurement the rate residual of the whole step gives
-        // the fault directly, f_step += (rate - predicted rate) / (g h): one update per
-        // measurement, never fed back into the observer; its noise falls as 1/h.
+        // roll, are beyond what a 20 ms sampling carries). Beside it the step residual
+        // (fdi::StepResidual), twice: with the modelled produced thrust and with a lag longer by
+        // LAG_DOUBT.
         if fresh {
+            let h = self.step_ticks as f64 * ts;
+            self.step_est.measured(&self.obs_gains, &y, h);
+            self.step_doubt.measured(&self.obs_gains, &y, h);
             if self.step_ticks > 0 {
-                let h = self.step_ticks as f64 * ts;
-                for i in 0..4 {
-                    self.f_step[i] += (y[i + 4] - self.y_pred[i + 4]) / (self.obs_gains.g[i] * h);
-                }
                 self.last_step_ticks = self.step_ticks;
             }
-            self.y_pred = y;
             self.step_ticks = 0;
         }
-        for i in 0..4 {
-            self.y_pred[i] += self.y_pred[i + 4] * ts;
-            self.y_pred[i + 4] += (self.obs_gains.g[i] * (u_obs[i] + self.f_step[i]) + delta[i]) * ts;
-        }
+        self.step_est.predict(&self.obs_gains, &u_obs, &delta, ts);
+        let wd = self.alloc.wrench(&self.f_prod_doubt);
+        self.step_doubt.predict(&self.obs_gains, &Vector4::new(wd[1], wd[2], wd[3], wd[0]), &delta, ts);
         self.step_ticks = self.step_ticks.saturating_add(1);
         self.f_eq = self.observer.injection(&self.obs_gains, &y);
         self.observer.step(&self.obs_gains, &y, &u_obs, &delta, ts);
@@ -575,7 +582,12 @@ impl Controller {
         // would read as large losses).
         let long_steps = self.last_step_ticks >= 3;
         let loe = if long_steps {
-            fdi::torque_loe_rp(&self.alloc.e, &self.f_step, &f_prod, 0.5 * v.hover_thrust())
+            // A loss shows whatever the lag; what a lag the model lacks (a lag not told, or longer
+            // than told) reads as a loss under one hypothesis only: the smaller reading counts.
+            let floor = 0.5 * v.hover_thrust();
+            let a = fdi::torque_loe_rp(&self.alloc.e, &self.step_est.f_step, &f_prod, floor);
+            let b = fdi::torque_loe_rp(&self.alloc.e, &self.step_doubt.f_step, &self.f_prod_doubt, floor);
+            a.zip_map(&b, f64::min)
         } else {
             fdi::torque_loe(&self.alloc.e, &self.f_eq, &f_prod, g.rule.cmd_floor)
         };

@@ -139,6 +139,47 @@ impl Observer {
     }
 }
 
+/// The multi-rate fault estimate of long communication steps: the measurement predicted over
+/// each step from the last one with the input the plant held and the last estimate; at the next
+/// measurement the rate residual of the whole step gives the fault directly,
+/// f_step += (rate - predicted rate) / (g h). One update per measurement, never fed back into
+/// the observer; its noise falls as 1/h.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StepResidual {
+    /// the observer's measurement predicted over the current communication step
+    pub y_pred: V8,
+    /// the fault from the residual of the last communication step
+    pub f_step: Vector4<f64>,
+}
+
+impl StepResidual {
+    pub fn new(y0: &V8) -> Self {
+        StepResidual { y_pred: *y0, f_step: Vector4::zeros() }
+    }
+
+    /// A fresh measurement `y` after a step of length `h` (0: the first, nothing to compare).
+    pub fn measured(&mut self, gains: &ObserverGains, y: &V8, h: f64) {
+        if h > 0.0 {
+            for i in 0..4 {
+                self.f_step[i] += (y[i + 4] - self.y_pred[i + 4]) / (gains.g[i] * h);
+            }
+        }
+        self.y_pred = *y;
+    }
+
+    /// One tick of the prediction with the wrench `u` the rotors give and the known term `delta`.
+    pub fn predict(&mut self, gains: &ObserverGains, u: &Vector4<f64>, delta: &Vector4<f64>, ts: f64) {
+        for i in 0..4 {
+            self.y_pred[i] += self.y_pred[i + 4] * ts;
+            self.y_pred[i + 4] += (gains.g[i] * (u[i] + self.f_step[i]) + delta[i]) * ts;
+        }
+    }
+
+    pub fn is_finite(&self) -> bool {
+        self.y_pred.iter().chain(self.f_step.iter()).all(|x| x.is_finite())
+    }
+}
+
 /// Eq. (5): lost thrust per rotor, f_o = -E^-1 P f_hat, with P reordering (U_phi, U_theta,
 /// U_psi, U_T) into eq. (2)'s (U_T, U_phi, U_theta, U_psi). Positive when thrust is lost.
 pub fn lost_thrust(e_inv: &nalgebra::Matrix4<f64>, f_hat: &Vector4<f64>) -> Vector4<f64> {
