@@ -559,17 +559,16 @@ impl Controller {
         // (fdi::StepResidual), twice: with the modelled produced thrust and with a lag longer by
         // LAG_DOUBT.
         if fresh {
-            let h = self.step_ticks as f64 * ts;
-            self.step_est.measured(&self.obs_gains, &y, h);
-            self.step_doubt.measured(&self.obs_gains, &y, h);
+            self.step_est.measured(&self.obs_gains, &y, self.step_ticks, ts);
+            self.step_doubt.measured(&self.obs_gains, &y, self.step_ticks, ts);
             if self.step_ticks > 0 {
                 self.last_step_ticks = self.step_ticks;
             }
             self.step_ticks = 0;
         }
-        self.step_est.predict(&self.obs_gains, &u_obs, &delta, ts);
-        let wd = self.alloc.wrench(&self.f_prod_doubt);
-        self.step_doubt.predict(&self.obs_gains, &Vector4::new(wd[1], wd[2], wd[3], wd[0]), &delta, ts);
+        self.step_est.predict(&self.obs_gains, &f_prod, &u_obs, &delta, ts);
+        let (fd, wd) = (self.f_prod_doubt, self.alloc.wrench(&self.f_prod_doubt));
+        self.step_doubt.predict(&self.obs_gains, &fd, &Vector4::new(wd[1], wd[2], wd[3], wd[0]), &delta, ts);
         self.step_ticks = self.step_ticks.saturating_add(1);
         self.f_eq = self.observer.injection(&self.obs_gains, &y);
         self.observer.step(&self.obs_gains, &y, &u_obs, &delta, ts);
@@ -585,8 +584,9 @@ impl Controller {
             // A loss shows whatever the lag; what a lag the model lacks (a lag not told, or longer
             // than told) reads as a loss under one hypothesis only: the smaller reading counts.
             let floor = 0.5 * v.hover_thrust();
-            let a = fdi::torque_loe_rp(&self.alloc.e, &self.step_est.f_step, &f_prod, floor);
-            let b = fdi::torque_loe_rp(&self.alloc.e, &self.step_doubt.f_step, &self.f_prod_doubt, floor);
+            // Each over the thrust its rotor was modelled to give over the step the residual is of.
+            let a = fdi::torque_loe_rp(&self.alloc.e, &self.step_est.f_step, &self.step_est.f_mean, floor);
+            let b = fdi::torque_loe_rp(&self.alloc.e, &self.step_doubt.f_step, &self.step_doubt.f_mean, floor);
             a.zip_map(&b, f64::min)
         } else {
             fdi::torque_loe(&self.alloc.e, &self.f_eq, &f_prod, g.rule.cmd_floor)
@@ -844,7 +844,8 @@ pub const YAW_REACTION_MARGIN: f64 = 0.5;
 /// The attitude gains for a loop sampled at `comm_step` with one step of delay (Config::long_steps).
 /// Near the sliding surface the ASMC is a rate loop e'' ~ -(c + Gamma / phi) e' (the switching
 /// term inside its boundary layer adds Gamma / phi); the held command reaches the rotors after
-/// the step's delay, half a step of hold and the motor lag, T_d = 1.5 h + motor_tau, and a rate
+/// the step's delay, half a step of hold and the lag the loop sees, T_d = 1.5 h + motor_tau / MOTOR_LEAD
+/// (+ LAG_DOUBT / 2 with no lag told), and a rate
 /// loop of gain K has the phase margin 90 deg - K T_d: beyond K T_d ~ 0.6 it rings, and the
 /// switching gain, adapted from |s|, grows with the ringing to Gamma_max (a limit cycle of
 /// +-2 rad/s in yaw at 10 ms steps, read as faults). So c is scaled down to at most 0.6 / T_d (v
@@ -855,7 +856,11 @@ pub const YAW_REACTION_MARGIN: f64 = 0.5;
 /// loop of gain K T_r with a step of delay, which oscillates beyond ~0.5 (whether the lag is told
 /// or not: the plant's rotors have one). The yaw gain is also kept below 0.5 / T_r.
 pub fn delayed_gains(k: &control::AsmcGains, cfg: &Config, yaw: bool) -> control::AsmcGains {
-    let td = 1.5 * cfg.hold() + cfg.lag_seen();
+    // A controller told no lag allows for half of LAG_DOUBT: motors of users' plants lag
+    // whether or not the controller is told (at 20 ms steps with an 18 ms lag not told, the loop
+    // designed for none rings into a limit cycle).
+    let untold = if cfg.motor_tau == 0.0 { 0.5 * LAG_DOUBT } else { 0.0 };
+    let td = 1.5 * cfg.hold() + cfg.lag_seen() + untold;
     let v = &cfg.vehicle;
     let t_r = v.j_m / (2.0 * v.d * (v.hover_thrust() / v.b).sqrt());
     // With rotor_reaction the yaw command is shaped for the reaction (Controller::tick), and the

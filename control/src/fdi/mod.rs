@@ -150,25 +150,42 @@ pub struct StepResidual {
     pub y_pred: V8,
     /// the fault from the residual of the last communication step
     pub f_step: Vector4<f64>,
+    /// the modelled thrust of each rotor summed over the current step's ticks
+    pub f_sum: Vector4<f64>,
+    /// its mean over the last complete step: what f_step is a loss of
+    pub f_mean: Vector4<f64>,
 }
 
 impl StepResidual {
     pub fn new(y0: &V8) -> Self {
-        StepResidual { y_pred: *y0, f_step: Vector4::zeros() }
+        StepResidual { y_pred: *y0, f_step: Vector4::zeros(), f_sum: Vector4::zeros(), f_mean: Vector4::zeros() }
     }
 
-    /// A fresh measurement `y` after a step of length `h` (0: the first, nothing to compare).
-    pub fn measured(&mut self, gains: &ObserverGains, y: &V8, h: f64) {
-        if h > 0.0 {
+    /// A fresh measurement `y` after a step of `n` ticks of length `ts` (0: the first, nothing to
+    /// compare).
+    pub fn measured(&mut self, gains: &ObserverGains, y: &V8, n: u32, ts: f64) {
+        if n > 0 {
+            let h = n as f64 * ts;
             for i in 0..4 {
                 self.f_step[i] += (y[i + 4] - self.y_pred[i + 4]) / (gains.g[i] * h);
             }
+            self.f_mean = self.f_sum / n as f64;
         }
+        self.f_sum = Vector4::zeros();
         self.y_pred = *y;
     }
 
-    /// One tick of the prediction with the wrench `u` the rotors give and the known term `delta`.
-    pub fn predict(&mut self, gains: &ObserverGains, u: &Vector4<f64>, delta: &Vector4<f64>, ts: f64) {
+    /// One tick of the prediction with the wrench `u` the rotors give (their thrusts `f`) and
+    /// the known term `delta`.
+    pub fn predict(
+        &mut self,
+        gains: &ObserverGains,
+        f: &Vector4<f64>,
+        u: &Vector4<f64>,
+        delta: &Vector4<f64>,
+        ts: f64,
+    ) {
+        self.f_sum += f;
         for i in 0..4 {
             self.y_pred[i] += self.y_pred[i + 4] * ts;
             self.y_pred[i + 4] += (gains.g[i] * (u[i] + self.f_step[i]) + delta[i]) * ts;
@@ -176,7 +193,8 @@ impl StepResidual {
     }
 
     pub fn is_finite(&self) -> bool {
-        self.y_pred.iter().chain(self.f_step.iter()).all(|x| x.is_finite())
+        let v = [self.f_step, self.f_sum, self.f_mean];
+        self.y_pred.iter().chain(v.iter().flat_map(|x| x.iter())).all(|x| x.is_finite())
     }
 }
 
