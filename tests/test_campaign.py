@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from quadftc_sim.campaign import (CASE_FIELDS, FIELDS, controller_defaults, draw_cases, payload_files, read_rows,
-                                  run_batch, run_campaign, wilson)
+                                  run_batch, run_campaign, thrust_margin, wilson)
 from quadftc_sim.harness import fmu_path
 
 KW = dict(window=(3.0, 5.0), after=4.0, progress=False)
@@ -107,6 +107,8 @@ def test_the_summary_matches_the_rows(twice):
         assert sum(v["n"] for v in g.values()) == len(ok), name
         assert sum(v["survived"] for v in g.values()) == k, name
     assert s["false_alarm_rate"] == pytest.approx(sum(int(x["false_alarm"]) for x in ok) / len(ok))
+    assert s["false_alarms"] == sum(int(x["false_alarm"]) for x in ok)
+    assert s["lost_after_false_alarm"] == sum(x["false_alarm"] == "1" and x["survived"] == "0" for x in ok)
     dt = sorted(float(x["t_detect"]) * 1e3 for x in ok if x["detected"] == "1")
     assert s["detection_time_ms"]["max"] == pytest.approx(dt[-1])
     md = (a / "summary.md").read_text()
@@ -175,6 +177,14 @@ def test_on_a_scheduler_with_two_workers_a_killed_worker_loses_no_run(tmp_path):
             if p.poll() is None:
                 p.kill()
             p.wait()
+
+
+def test_the_thrust_margin():
+    # A total loss at 2.2 x the controller's hover thrust on a plant 10 % heavier: the two rotors
+    # left lift exactly its weight. A 0.5 loss at 4 x on the nominal mass: 3 x its weight.
+    row = {"f_max_x_hover": "2.2", "loss": "1.0", "mass_ratio": "1.1"}
+    assert thrust_margin(row) == pytest.approx(1.0)
+    assert thrust_margin({"f_max_x_hover": "4", "loss": "0.5", "mass_ratio": "1"}) == pytest.approx(3.0)
 
 
 def test_wilson_interval():

@@ -589,7 +589,14 @@ impl Controller {
             let b = fdi::torque_loe_rp(&self.alloc.e, &self.step_doubt.f_step, &self.step_doubt.f_mean, floor);
             a.zip_map(&b, f64::min)
         } else {
-            fdi::torque_loe(&self.alloc.e, &self.f_eq, &f_prod, g.rule.cmd_floor)
+            // The injection reads the fault as what the input the model assumes leaves
+            // unexplained: under the doubted lag it reads it shifted by the difference of the
+            // two inputs.
+            let wd = self.alloc.wrench(&self.f_prod_doubt);
+            let f_doubt = self.f_eq + u_obs - Vector4::new(wd[1], wd[2], wd[3], wd[0]);
+            let a = fdi::torque_loe(&self.alloc.e, &self.f_eq, &f_prod, g.rule.cmd_floor);
+            let b = fdi::torque_loe(&self.alloc.e, &f_doubt, &self.f_prod_doubt, g.rule.cmd_floor);
+            a.zip_map(&b, f64::min)
         };
         let at_max: [bool; 4] =
             if p.thrust_limits { self.cmd_prev.map(|f| f >= p.f_max * (1.0 - 1e-9)).into() } else { [false; 4] };
@@ -597,9 +604,10 @@ impl Controller {
         let pr = &g.partial;
         let partial_on = p.partial_losses && p.ftc == FtcMode::Spin && p.thrust_limits;
         // At long communication steps eq. (5)'s levels swing with a manoeuvre (the observer
-        // corrects with held measurements): a flag there needs the same rotor's step-residual
-        // estimate above the partial-loss level.
-        let allow: [bool; 4] = if long_steps { loe.map(|l| l > pr.level).into() } else { [true; 4] };
+        // corrects with held measurements), and with a lag the model lacks they swing at any
+        // step: in the physical FTC a flag needs the same rotor's torque estimate above the
+        // partial-loss level.
+        let allow: [bool; 4] = if long_steps || partial_on { loe.map(|l| l > pr.level).into() } else { [true; 4] };
         let mut flagged = self.indicators.update(&g.rule, &f_o, &f_prod, &at_max, age == 0.0, &allow);
         if partial_on && flagged.is_none() && self.indicators.failed.is_none() {
             // Partial losses: the torque estimate above its level for n_ticks.

@@ -238,6 +238,21 @@ def band(v: float, edges: list[float], scale: float = 1.0) -> tuple[float, str]:
 FMAX_EDGES = [2.2, 2.65, 3.1, 3.55, 4.0]
 LOSS_EDGES = [0.3, 0.6, 0.7, 1.0]
 TAU_EDGES = [0.0, 0.005, 0.010, 0.020, 0.035, 0.050]
+MARGIN_EDGES = [1.0, 1.1, 1.2, 1.5, 4.5]
+
+
+def thrust_margin(r) -> float:
+    """The thrust the rotors can give at zero roll and pitch torque over the plant's weight: the
+    failed rotor's remaining (1 - loss) F_max, its opposite matched to it, the other two at F_max,
+    2 F_max (2 - loss) / (m_plant g) = k (2 - loss) / (2 mass_ratio) with F_max = k m g / 4. After a
+    total loss it is what the two remaining rotors can lift; near 1 nothing is left to arrest the
+    fall of the transition."""
+    return float(r["f_max_x_hover"]) * (2.0 - float(r["loss"])) / (2.0 * float(r["mass_ratio"]))
+
+
+def _margin(r):
+    a, b = band(thrust_margin(r), MARGIN_EDGES)
+    return a, f"thrust margin {b}"
 
 
 def _loss(r):
@@ -262,6 +277,7 @@ GROUPS = {
     "motor lag": _tau,
     "communication step": lambda r: (float(r["step"]), f"step {1e3 * float(r['step']):g} ms"),
     "flight": lambda r: (list(FLIGHTS).index(r["flight"]), f"flight {r['flight']}"),
+    "thrust margin": _margin,
 }
 
 
@@ -281,6 +297,8 @@ def summarise(rows: list[dict]) -> dict:
             by.setdefault(key(r), []).append(r)
         out["groups"][g] = {label: rate(v) for (_, label), v in sorted(by.items())}
     out["false_alarm_rate"] = (sum(int(r["false_alarm"]) for r in ok) / len(ok)) if ok else math.nan
+    out["false_alarms"] = sum(int(r["false_alarm"]) for r in ok)
+    out["lost_after_false_alarm"] = sum(int(r["false_alarm"]) and not int(r["survived"]) for r in ok)
     total = [r for r in ok if float(r["loss"]) >= 1.0]
     out["detection_rate_total_losses"] = (sum(int(r["detected"]) for r in total) / len(total)) if total else math.nan
     dt = np.array([float(r["t_detect"]) * 1e3 for r in ok if r["detected"] == "1" and r["t_detect"] != ""])
@@ -298,7 +316,8 @@ def summary_markdown(s: dict) -> str:
              "| group | survival, 95 % CI (survived/runs) |", "|---|---|", f"| all | {fmt(s['survival'])} |"]
     for g in s["groups"].values():
         lines += [f"| {k} | {fmt(v)} |" for k, v in g.items()]
-    lines += ["", f"false-alarm rate: {100 * s['false_alarm_rate']:.2f} %; detection of total losses: "
+    lines += ["", f"false alarms: {s['false_alarms']} ({100 * s['false_alarm_rate']:.2f} %), "
+              f"{s['lost_after_false_alarm']} of them lost; detection of total losses: "
               f"{100 * s['detection_rate_total_losses']:.1f} %; detection time (ms): "
               + (", ".join(f"{k} {v:.1f}" for k, v in s["detection_time_ms"].items()) or "-")]
     return "\n".join(lines) + "\n"
