@@ -76,7 +76,19 @@ pub struct Config {
 impl Config {
     /// Whether the spin mode uses the design augmented with the motors and the step delay.
     pub fn augmented(&self) -> bool {
-        self.motor_tau > 0.0 || self.delayed()
+        self.design_lag() > 0.0 || self.delayed()
+    }
+
+    /// The rotor lag the spin-mode LQR is designed for: motor_tau, or, told none with physical
+    /// rotors, half of LAG_DOUBT. Motors of users' plants lag whether or not the controller is told;
+    /// the design for 10 ms flies plant lags from 0 to 60 ms (the README's lag table), the 4-state
+    /// design only up to 20 ms. The paper's setting keeps the 4-state design.
+    pub fn design_lag(&self) -> f64 {
+        if self.motor_tau == 0.0 && self.thrust_limits {
+            0.5 * LAG_DOUBT
+        } else {
+            self.motor_tau
+        }
     }
 
     /// Whether the attitude gains are those of a loop sampled at `comm_step` with delay
@@ -367,7 +379,8 @@ impl Controller {
             let (w, r_min) =
                 if cfg.augmented() { (&cfg.spin_aug, cfg.spin_aug_r_min) } else { (&cfg.spin, spin::R_MIN) };
             let comm = if cfg.delayed() { cfg.comm_step } else { 0.0 };
-            (0..4).map(|j| Schedule::new(v, j, w, cfg.ts, cfg.motor_tau, comm, r_min)).collect::<Result<Vec<_>, _>>()?
+            let lag = cfg.design_lag();
+            (0..4).map(|j| Schedule::new(v, j, w, cfg.ts, lag, comm, r_min)).collect::<Result<Vec<_>, _>>()?
         } else {
             Vec::new()
         };
