@@ -146,8 +146,9 @@ impl Config {
 
 /// How many times the motor lead shortens the rotors' lag told (Config::motor_lead). Its
 /// command overshoots the wanted thrust by up to this factor on a step, which the limits clip;
-/// 3 shortens a 50 ms lag to 17 ms, within what the rate loops' margin tolerates.
-pub const MOTOR_LEAD: f64 = 3.0;
+/// 4 shortens a 50 ms lag to 12.5 ms (2 rang into false alarms at 20 ms steps and long lags; 3 to 6
+/// flew the campaign's cases alike, 3 with three false alarms more).
+pub const MOTOR_LEAD: f64 = 4.0;
 
 /// At long communication steps the fault estimate is also taken under a lag this much longer
 /// than told (Controller::tick): the users' plants have motors of 20 to 60 ms, whether the
