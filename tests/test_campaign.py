@@ -16,8 +16,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from quadftc_sim.campaign import (CASE_FIELDS, FIELDS, controller_defaults, draw_cases, payload_files, read_rows,
-                                  run_batch, run_campaign, thrust_margin, wilson)
+from quadftc_sim.campaign import (CASE_FIELDS, FIELDS, controller_defaults, draw_cases, effective_delay,
+                                  payload_files, read_rows, run_batch, run_campaign, thrust_margin, wilson)
 from quadftc_sim.harness import fmu_path
 
 KW = dict(window=(3.0, 5.0), after=4.0, progress=False)
@@ -185,6 +185,7 @@ def test_the_thrust_margin():
     row = {"f_max_x_hover": "2.2", "loss": "1.0", "mass_ratio": "1.1"}
     assert thrust_margin(row) == pytest.approx(1.0)
     assert thrust_margin({"f_max_x_hover": "4", "loss": "0.5", "mass_ratio": "1"}) == pytest.approx(3.0)
+    assert effective_delay({"step": "0.02", "motor_tau": "0.05"}) == pytest.approx(0.08)
 
 
 def test_wilson_interval():

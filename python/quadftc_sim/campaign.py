@@ -250,6 +250,20 @@ def thrust_margin(r) -> float:
     return float(r["f_max_x_hover"]) * (2.0 - float(r["loss"])) / (2.0 * float(r["mass_ratio"]))
 
 
+DELAY_EDGES = [0.0, 0.030, 0.060, 0.080]
+
+
+def effective_delay(r) -> float:
+    """How late a command acts: the step's delay and half a step of hold, 1.5 h, and the plant's
+    motor lag."""
+    return 1.5 * float(r["step"]) + float(r["motor_tau"])
+
+
+def _delay(r):
+    a, b = band(effective_delay(r), DELAY_EDGES, 1e3)
+    return a, f"1.5 step + motor_tau {b} ms"
+
+
 def _margin(r):
     a, b = band(thrust_margin(r), MARGIN_EDGES)
     return a, f"thrust margin {b}"
@@ -278,6 +292,7 @@ GROUPS = {
     "communication step": lambda r: (float(r["step"]), f"step {1e3 * float(r['step']):g} ms"),
     "flight": lambda r: (list(FLIGHTS).index(r["flight"]), f"flight {r['flight']}"),
     "thrust margin": _margin,
+    "effective delay": _delay,
 }
 
 

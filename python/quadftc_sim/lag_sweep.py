@@ -5,7 +5,10 @@ Each cell is the worst of the four rotors: altitude drop / largest tilt / larges
 error after the fault, or "lost" (DESIGN's definition: more than 0.5 m off the altitude
 reference) / "crash".
 
-    .venv/bin/python -m quadftc_sim.lag_sweep [--step H] [--out FILE.md]
+    .venv/bin/python -m quadftc_sim.lag_sweep [--step H] [--no-reaction] [--out FILE.md]
+
+--no-reaction: rotor_reaction = false on both FMUs (a plant without the reaction torque of the
+rotors' speed changes, and a controller told so).
 """
 
 from __future__ import annotations
@@ -20,7 +23,7 @@ LAGS_MS = [10, 20, 30, 40, 50, 60, 70, 80, 90, 100]
 BASE = "scenario1_physical_mode2"
 
 
-def entries(step: float | None = None) -> list[dict]:
+def entries(step: float | None = None, reaction: bool = True) -> list[dict]:
     """One catalogue entry per (lag, told, rotor), named lag<ms>-<told|not>-r<rotor>."""
     base = Catalog.load().entry(BASE)
     out = []
@@ -31,6 +34,8 @@ def entries(step: float | None = None) -> list[dict]:
                 e["faults"] = [dict(f, rotor=rotor) for f in base["faults"]]
                 e["plant"] = dict(base.get("plant", {}), motor_tau=ms / 1e3)
                 e["ctrl"] = dict(base.get("ctrl", {})) | ({"motor_tau": ms / 1e3} if told else {})
+                if not reaction:
+                    e["plant"]["rotor_reaction"] = e["ctrl"]["rotor_reaction"] = False
                 if step is not None:
                     e["step"] = step
                     if step > 1e-3:
@@ -51,8 +56,8 @@ def cell(ms: list[dict]) -> str:
     return f"{d} / {tilt:.1f} deg / {horiz:.2f} m"
 
 
-def table(step: float | None = None) -> str:
-    rows = run_batch(entries(step))
+def table(step: float | None = None, reaction: bool = True) -> str:
+    rows = run_batch(entries(step, reaction))
     by = {}
     for r in rows:
         if r["status"] != "ok":
@@ -72,9 +77,10 @@ def table(step: float | None = None) -> str:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--step", type=float, default=None, help="communication step (s); default the entry's 1 ms")
+    ap.add_argument("--no-reaction", action="store_true", help="rotor_reaction = false on both FMUs")
     ap.add_argument("--out", type=Path, default=None)
     a = ap.parse_args()
-    text = table(a.step)
+    text = table(a.step, not a.no_reaction)
     print(text, end="")
     if a.out:
         a.out.write_text(text)
