@@ -18,6 +18,7 @@ use std::f64::consts::PI;
 use nalgebra::{Vector3, Vector4};
 use quad_model::dynamics::known_accelerations;
 use quad_model::kinematics::{body_from_euler_rates, rotation_zyx};
+use quad_model::motor::lag_towards;
 use quad_model::Vehicle;
 use serde::{Deserialize, Serialize};
 
@@ -546,13 +547,13 @@ impl Controller {
         let left = self.thrust_left(g);
         let omega_before = v.omega_r(&self.f_prod.component_mul(&left));
         if p.motor_tau > 0.0 {
-            self.f_prod += (self.applied - self.f_prod) * (1.0 - (-ts / p.motor_tau).exp());
+            self.f_prod = lag_towards(&self.f_prod, &self.applied, 1.0 - (-ts / p.motor_tau).exp());
         } else {
             self.f_prod = self.applied;
         }
         let f_prod = self.f_prod;
         let doubt = p.motor_tau + LAG_DOUBT;
-        self.f_prod_doubt += (self.applied - self.f_prod_doubt) * (1.0 - (-ts / doubt).exp());
+        self.f_prod_doubt = lag_towards(&self.f_prod_doubt, &self.applied, 1.0 - (-ts / doubt).exp());
         let omega = v.omega_r(&f_prod);
         // The reaction of the modelled speed change on the body, -J_m dOmega/dt about z (a jump
         // when the lag is not told: the plant spreads the same impulse over its own lag).

@@ -1,6 +1,7 @@
 //! The quadcopter model that the controller and the plant share (docs/equations.md, Section 2 of
 //! the paper): the vehicle parameters ([`vehicle`]), eq. (2) and its inverse ([`mixer`]), the ZYX
-//! kinematics ([`kinematics`]) and the gyroscopic and drag terms of eq. (1) ([`dynamics`]).
+//! kinematics ([`kinematics`]), the gyroscopic and drag terms of eq. (1) ([`dynamics`]) and the
+//! rotors' lag ([`motor`]).
 //!
 //! Frames (docs/design.md): z up, ZYX Euler angles, rotor 1 at +x, 2 at -y, 3 at -x, 4 at +y;
 //! rotors 1 and 3 spin about -z (their reaction torque is +z).
@@ -9,6 +10,7 @@
 pub mod dynamics;
 pub mod kinematics;
 pub mod mixer;
+pub mod motor;
 pub mod vehicle;
 
 pub use vehicle::{Vehicle, VehicleParam, VEHICLE_PARAMS};

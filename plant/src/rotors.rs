@@ -30,7 +30,7 @@ impl Rotors {
     pub fn produce(&mut self, cmd: &Vector4<f64>, loss: &Vector4<f64>, offset: &Vector4<f64>, h: f64) -> Vector4<f64> {
         if self.tau > 0.0 {
             let a = 1.0 - (-h / self.tau).exp();
-            self.lagged += (cmd - self.lagged) * a;
+            self.lagged = quad_model::motor::lag_towards(&self.lagged, cmd, a);
         } else {
             self.lagged = *cmd;
         }
