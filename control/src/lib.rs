@@ -458,7 +458,7 @@ impl Controller {
         let finite_motor = motor.iter().flat_map(|x| x.iter()).all(|x| x.is_finite())
             && self.step_est.is_finite()
             && self.step_doubt.is_finite();
-        if !finite_motor || !(0.0..=1.0).contains(&self.eta) {
+        if !finite_motor || !self.yaw_drag.is_finite() || !(0.0..=1.0).contains(&self.eta) {
             return Err("a state of the motor model, the step estimate or the four-rotor mode is not finite".into());
         }
         if !(0..=2).contains(&o.ftc_state) {
