@@ -504,7 +504,7 @@
       <Integer min="1" max="10" start="1"/>
     </ScalarVariable>
     <!-- index 109 -->
-    <ScalarVariable name="motor_tau" valueReference="108" description="Time constant of the rotors&apos; first-order lag: set it to your plant&apos;s motor time constant. Every loop then uses the modelled produced thrust, and the spin-mode LQR is designed with the rotors&apos; states (0: no lag)" causality="parameter" variability="fixed">
+    <ScalarVariable name="motor_tau" valueReference="108" description="Time constant of the rotors&apos; first-order lag: set it to your plant&apos;s motor time constant. Every loop then uses the modelled produced thrust, and the spin-mode LQR is designed with the rotors&apos; states (0: not told; with thrust_limits the spin mode is then designed for 10 ms and the diagnosis allows for 20 ms)" causality="parameter" variability="fixed">
       <Real unit="s" min="0" max="1" start="0"/>
     </ScalarVariable>
     <!-- index 110 -->
@@ -516,23 +516,23 @@
       <Real unit="s" min="0" max="0.1" start="0"/>
     </ScalarVariable>
     <!-- index 112 -->
-    <ScalarVariable name="spin_aug_q_rate" valueReference="111" description="ftc_mode 2 with motor_tau or comm_step: LQR weight on the body rates p, q" causality="parameter" variability="fixed">
+    <ScalarVariable name="spin_aug_q_rate" valueReference="111" description="ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): LQR weight on the body rates p, q" causality="parameter" variability="fixed">
       <Real unit="1" min="0" start="1"/>
     </ScalarVariable>
     <!-- index 113 -->
-    <ScalarVariable name="spin_aug_q_dir" valueReference="112" description="ftc_mode 2 with motor_tau or comm_step: LQR weight on the thrust-direction error" causality="parameter" variability="fixed">
+    <ScalarVariable name="spin_aug_q_dir" valueReference="112" description="ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): LQR weight on the thrust-direction error" causality="parameter" variability="fixed">
       <Real unit="1" min="0" start="300"/>
     </ScalarVariable>
     <!-- index 114 -->
-    <ScalarVariable name="spin_aug_r_torque" valueReference="113" description="ftc_mode 2 with motor_tau or comm_step: LQR weight on the torque" causality="parameter" variability="fixed">
+    <ScalarVariable name="spin_aug_r_torque" valueReference="113" description="ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): LQR weight on the torque" causality="parameter" variability="fixed">
       <Real unit="1" min="1e-12" start="100"/>
     </ScalarVariable>
     <!-- index 115 -->
-    <ScalarVariable name="spin_aug_r_min" valueReference="114" description="ftc_mode 2 with motor_tau or comm_step: below this yaw rate the spin-mode gain of this rate is used" causality="parameter" variability="fixed">
+    <ScalarVariable name="spin_aug_r_min" valueReference="114" description="ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): below this yaw rate the spin-mode gain of this rate is used" causality="parameter" variability="fixed">
       <Real unit="rad/s" min="0.1" max="40" start="5"/>
     </ScalarVariable>
     <!-- index 116 -->
-    <ScalarVariable name="spin_boost" valueReference="115" description="ftc_mode 2 with motor_tau or comm_step: for this long after the switch the two remaining rotors give at least spin_boost_thrust (their torque first)" causality="parameter" variability="tunable">
+    <ScalarVariable name="spin_boost" valueReference="115" description="ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): for this long after the switch the two remaining rotors give at least spin_boost_thrust (their torque first)" causality="parameter" variability="tunable">
       <Real unit="s" min="0" start="0.2"/>
     </ScalarVariable>
     <!-- index 117 -->

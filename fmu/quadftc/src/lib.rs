@@ -348,7 +348,8 @@ variable_table! { V, OWN;
         "s",
         0.0,
         "Time constant of the rotors' first-order lag: set it to your plant's motor time constant. Every loop then \
-         uses the modelled produced thrust, and the spin-mode LQR is designed with the rotors' states (0: no lag)"
+         uses the modelled produced thrust, and the spin-mode LQR is designed with the rotors' states (0: not told; \
+         with thrust_limits the spin mode is then designed for 10 ms and the diagnosis allows for 20 ms)"
     ).min(0.0).max(1.0),
     RotorReaction = Variable::typed_parameter(
         "rotor_reaction",
@@ -372,36 +373,37 @@ variable_table! { V, OWN;
         SpinAugQRate,
         "1",
         1.0,
-        "ftc_mode 2 with motor_tau or comm_step: LQR weight on the body rates p, q"
+        "ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): LQR weight on the body rates p, q"
     ).min(0.0),
     SpinAugQDir = Variable::parameter(
         "spin_aug_q_dir",
         SpinAugQDir,
         "1",
         300.0,
-        "ftc_mode 2 with motor_tau or comm_step: LQR weight on the thrust-direction error"
+        "ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): LQR weight on the thrust-direction error"
     ).min(0.0),
     SpinAugRTorque = Variable::parameter(
         "spin_aug_r_torque",
         SpinAugRTorque,
         "1",
         100.0,
-        "ftc_mode 2 with motor_tau or comm_step: LQR weight on the torque"
+        "ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): LQR weight on the torque"
     ).min(1e-12),
     SpinAugRMin = Variable::parameter(
         "spin_aug_r_min",
         SpinAugRMin,
         "rad/s",
         5.0,
-        "ftc_mode 2 with motor_tau or comm_step: below this yaw rate the spin-mode gain of this rate is used"
+        "ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): below this yaw rate the spin-mode gain \
+         of this rate is used"
     ).min(0.1).max(40.0),
     SpinBoost = Variable::parameter(
         "spin_boost",
         SpinBoost,
         "s",
         0.2,
-        "ftc_mode 2 with motor_tau or comm_step: for this long after the switch the two remaining rotors give at \
-         least spin_boost_thrust (their torque first)"
+        "ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): for this long after the switch the two \
+         remaining rotors give at least spin_boost_thrust (their torque first)"
     ).tunable().min(0.0),
     SpinBoostThrust = Variable::parameter(
         "spin_boost_thrust",
