@@ -583,7 +583,9 @@ impl Controller {
         }
         self.step_est.predict(&self.obs_gains, &f_prod, &u_obs, &delta, ts);
         let (fd, wd) = (self.f_prod_doubt, self.alloc.wrench(&self.f_prod_doubt));
-        self.step_doubt.predict(&self.obs_gains, &fd, &Vector4::new(wd[1], wd[2], wd[3], wd[0]), &delta, ts);
+        // The observer's input order (U_phi, U_theta, U_psi, U_T) under the doubted lag.
+        let u_doubt = Vector4::new(wd[1], wd[2], wd[3], wd[0]);
+        self.step_doubt.predict(&self.obs_gains, &fd, &u_doubt, &delta, ts);
         self.step_ticks = self.step_ticks.saturating_add(1);
         self.f_eq = self.observer.injection(&self.obs_gains, &y);
         self.observer.step(&self.obs_gains, &y, &u_obs, &delta, ts);
@@ -607,16 +609,19 @@ impl Controller {
             // The injection reads the fault as what the input the model assumes leaves
             // unexplained: under the doubted lag it reads it shifted by the difference of the
             // two inputs.
-            let wd = self.alloc.wrench(&self.f_prod_doubt);
-            let f_doubt = self.f_eq + u_obs - Vector4::new(wd[1], wd[2], wd[3], wd[0]);
+            let f_doubt = self.f_eq + u_obs - u_doubt;
             let a = fdi::torque_loe(&self.alloc.e, &self.f_eq, &f_prod, g.rule.cmd_floor);
-            let b = fdi::torque_loe(&self.alloc.e, &f_doubt, &self.f_prod_doubt, g.rule.cmd_floor);
+            let b = fdi::torque_loe(&self.alloc.e, &f_doubt, &fd, g.rule.cmd_floor);
             a.zip_map(&b, f64::min)
         };
         let at_max: [bool; 4] =
             if p.thrust_limits { self.cmd_prev.map(|f| f >= p.f_max * (1.0 - 1e-9)).into() } else { [false; 4] };
         let mut event = Event::None;
         let pr = &g.partial;
+        // Eq. (5)'s level past d_T with the torque estimate past total_level is a total loss (the
+        // step residual does not overshoot: at long steps a total loss reads 0.95).
+        let total_level = if long_steps { 0.95 } else { pr.total_level };
+        let reads_total = |level: f64, loe: f64| level > g.rule.d_t && loe >= total_level;
         let partial_on = p.partial_losses && p.ftc == FtcMode::Spin && p.thrust_limits;
         // At long communication steps eq. (5)'s levels swing with a manoeuvre (the observer
         // corrects with held measurements), and with a lag the model lacks they swing at any
@@ -655,8 +660,7 @@ impl Controller {
             // (up to 1.5 x within ~10 ms, settled in ~35 ms), so the spin mode waits until the
             // low-passed estimate has said for n_escalate ticks that four rotors cannot hold.
             // The step residual does not overshoot: there a total loss reads 0.95.
-            let total_level = if long_steps { 0.95 } else { pr.total_level };
-            let total = self.indicators.level[j] > g.rule.d_t && loe[j] >= total_level;
+            let total = reads_total(self.indicators.level[j], loe[j]);
             if partial_on && !total {
                 self.eta = (1.0 - loe[j]).clamp(pr.eta_min.clamp(0.0, 1.0), 1.0);
                 self.supervisor.on_flag_partial(j, t);
@@ -676,8 +680,7 @@ impl Controller {
             self.escalate_count = if self.holds(g, self.eta) { 0 } else { self.escalate_count.saturating_add(1) };
             // The rule of the flag still applies: eq. (5)'s level past d_T with the torque estimate
             // past total_level is a total loss (a flag a tick or two early reads it still rising).
-            let total_level = if long_steps { 0.95 } else { pr.total_level };
-            let total = self.indicators.level[j] > g.rule.d_t && loe[j] >= total_level;
+            let total = reads_total(self.indicators.level[j], loe[j]);
             if total || self.escalate_count >= pr.n_escalate {
                 self.supervisor.escalate(t);
                 event = Event::Escalated { rotor: j, eta: self.eta };
