@@ -151,6 +151,32 @@ impl Config {
 /// flew the campaign's cases alike, 3 with three false alarms more).
 pub const MOTOR_LEAD: f64 = 4.0;
 
+/// The lags' per-tick factors, fixed by the configuration (computed at initialization, not in
+/// the tick).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LagFactors {
+    /// 1 - exp(-Ts / motor_tau) (1 without a lag: f_prod is the command)
+    pub motor: f64,
+    /// 1 - exp(-Ts / (motor_tau + LAG_DOUBT))
+    pub doubt: f64,
+    /// 1 - exp(-Ts / T_r): the yaw command's shaping for the rotors' reaction
+    pub yaw: f64,
+    /// the motor lead's gain (Config::motor_lead)
+    pub lead: f64,
+}
+
+impl LagFactors {
+    pub fn new(cfg: &Config) -> Self {
+        let f = |tau: f64| if tau > 0.0 { 1.0 - (-cfg.ts / tau).exp() } else { 1.0 };
+        LagFactors {
+            motor: f(cfg.motor_tau),
+            doubt: f(cfg.motor_tau + LAG_DOUBT),
+            yaw: f(cfg.yaw_reaction_time()),
+            lead: cfg.motor_lead(),
+        }
+    }
+}
+
 /// At long communication steps the fault estimate is also taken under a lag this much longer
 /// than told (Controller::tick): the users' plants have motors of 20 to 60 ms, whether the
 /// controller is told or not [s].
@@ -303,6 +329,8 @@ pub struct Controller {
     /// emergency landing: altitude and time where the descent started
     pub landing: Option<(f64, f64)>,
     pub out: Outputs,
+    /// the lags' factors (LagFactors::new of the configuration)
+    pub lags: LagFactors,
 }
 
 impl Controller {
@@ -345,6 +373,7 @@ impl Controller {
             spin,
             landing: None,
             out: Outputs::default(),
+            lags: LagFactors::new(&cfg),
         };
         c.tick(g, inp, 0.0);
         Ok(c)
@@ -491,7 +520,11 @@ impl Controller {
         }
         // What is derived from the configuration must be what the configuration gives.
         let fresh = Controller::derived(&self.cfg)?;
-        if fresh.0 != self.alloc || fresh.1 != self.obs_gains || fresh.2 != self.spin {
+        if fresh.0 != self.alloc
+            || fresh.1 != self.obs_gains
+            || fresh.2 != self.spin
+            || LagFactors::new(&self.cfg) != self.lags
+        {
             return Err("the allocation, observer or spin-mode tables do not match the configuration".into());
         }
         if let Some((z, t)) = self.landing {
@@ -547,13 +580,12 @@ impl Controller {
         let left = self.thrust_left(g);
         let omega_before = v.omega_r(&self.f_prod.component_mul(&left));
         if p.motor_tau > 0.0 {
-            self.f_prod = lag_towards(&self.f_prod, &self.applied, 1.0 - (-ts / p.motor_tau).exp());
+            self.f_prod = lag_towards(&self.f_prod, &self.applied, self.lags.motor);
         } else {
             self.f_prod = self.applied;
         }
         let f_prod = self.f_prod;
-        let doubt = p.motor_tau + LAG_DOUBT;
-        self.f_prod_doubt = lag_towards(&self.f_prod_doubt, &self.applied, 1.0 - (-ts / doubt).exp());
+        self.f_prod_doubt = lag_towards(&self.f_prod_doubt, &self.applied, self.lags.doubt);
         let omega = v.omega_r(&f_prod);
         // The reaction of the modelled speed change on the body, -J_m dOmega/dt about z (a jump
         // when the lag is not told: the plant spreads the same impulse over its own lag).
@@ -784,8 +816,7 @@ impl Controller {
             // yaw loop asked for.
             let mut u_alloc = u;
             if p.rotor_reaction && reconf.is_none() {
-                let a = 1.0 - (-ts / p.yaw_reaction_time()).exp();
-                u_alloc[3] = self.yaw_drag + (u[3] - self.yaw_drag) * a;
+                u_alloc[3] = self.yaw_drag + (u[3] - self.yaw_drag) * self.lags.yaw;
             }
             let u = u_alloc;
             // --- Allocation: eq. (2) inverse, or eq. (56) for the failed rotor, or with
@@ -813,16 +844,12 @@ impl Controller {
         let limit = |f: &Vector4<f64>| if p.thrust_limits { f.map(|x| x.clamp(0.0, p.f_max)) } else { *f };
         // The drag torque the rotors are meant to give (the partially failed rotor at its
         // effectiveness), before the lead.
-        let mut given = limit(&raw);
-        if let (None, Some(j)) = (reconf, partial) {
-            given[j] *= self.eta.max(g.partial.eta_min).clamp(1e-3, 1.0);
-        }
-        self.yaw_drag = self.alloc.wrench(&given)[3];
+        self.yaw_drag = self.alloc.wrench(&limit(&raw).component_mul(&self.thrust_left(g)))[3];
         // The motor lead (lag told, outside the spin mode, whose LQR has the rotors' states): the
         // command that moves the modelled produced thrust towards the wanted one as a rotor
         // MOTOR_LEAD times faster would (Config::motor_lead).
         let raw = if p.motor_tau > 0.0 && !spin_mode && !touched_down {
-            self.f_prod + (raw - self.f_prod) * p.motor_lead()
+            self.f_prod + (raw - self.f_prod) * self.lags.lead
         } else {
             raw
         };
