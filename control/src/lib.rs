@@ -92,6 +92,17 @@ impl Config {
         }
     }
 
+    /// The weights and design rate of the augmented spin-mode LQR: spin_aug and spin_aug_r_min for
+    /// a lag told; told none, UNTOLD_R_TORQUE and UNTOLD_R_MIN (the 10 ms design must then hold a
+    /// plant lag of up to 5 times its own).
+    pub fn spin_aug_design(&self) -> (SpinWeights, f64) {
+        if self.motor_tau == 0.0 {
+            (SpinWeights { r_torque: UNTOLD_R_TORQUE, ..self.spin_aug }, UNTOLD_R_MIN)
+        } else {
+            (self.spin_aug, self.spin_aug_r_min)
+        }
+    }
+
     /// Whether the attitude gains are those of a loop sampled at `comm_step` with delay
     /// (delayed_gains): at steps of 3 Ts and more, where the step residual also takes over the
     /// diagnosis (at 2 ms the loop's own gains fly better).
@@ -176,6 +187,13 @@ impl LagFactors {
         }
     }
 }
+
+/// The torque weight and design rate of the augmented spin-mode design when no lag is told
+/// (Config::spin_aug_design). A lag told is flown best with less torque (spin_aug_r_torque 300:
+/// at a low thrust margin torque costs thrust; a third fewer losses in the campaign's hard cases);
+/// untold, that design loses a 50 ms plant lag to a limit cycle, which these hold.
+pub const UNTOLD_R_TORQUE: f64 = 100.0;
+pub const UNTOLD_R_MIN: f64 = 5.0;
 
 /// At long communication steps the fault estimate is also taken under a lag this much longer
 /// than told (Controller::tick): the users' plants have motors of 20 to 60 ms, whether the
@@ -407,11 +425,10 @@ impl Controller {
         }
         let spin = if cfg.ftc == FtcMode::Spin {
             // The 4-state design as before, or the one augmented with the motors and the delay.
-            let (w, r_min) =
-                if cfg.augmented() { (&cfg.spin_aug, cfg.spin_aug_r_min) } else { (&cfg.spin, spin::R_MIN) };
+            let (w, r_min) = if cfg.augmented() { cfg.spin_aug_design() } else { (cfg.spin, spin::R_MIN) };
             let comm = if cfg.delayed() { cfg.comm_step } else { 0.0 };
             let lag = cfg.design_lag();
-            (0..4).map(|j| Schedule::new(v, j, w, cfg.ts, lag, comm, r_min)).collect::<Result<Vec<_>, _>>()?
+            (0..4).map(|j| Schedule::new(v, j, &w, cfg.ts, lag, comm, r_min)).collect::<Result<Vec<_>, _>>()?
         } else {
             Vec::new()
         };
@@ -554,6 +571,22 @@ impl Controller {
             left[j] = self.eta.max(g.partial.eta_min).clamp(0.0, 1.0);
         }
         left
+    }
+
+    /// The thrust the rotors can give at zero roll and pitch torque as the supervisor handles
+    /// them (N): 4 F_max healthy, 2 F_max (1 + eta) in the four-rotor mode, the pair and the
+    /// opposite's share in the spin mode, the pair under eq. (56); unbounded without limits.
+    pub fn thrust_available(&self, g: &Gains) -> f64 {
+        let p = &self.cfg;
+        if !p.thrust_limits {
+            return f64::INFINITY;
+        }
+        match (self.supervisor.reconfigured(), self.supervisor.partial()) {
+            (Some(_), _) if p.ftc == FtcMode::Spin => (2.0 + p.opposite_fraction) * p.f_max,
+            (Some(_), _) => 2.0 * p.f_max,
+            (None, Some(_)) => 2.0 * p.f_max * (1.0 + self.eta.max(g.partial.eta_min).clamp(0.0, 1.0)),
+            (None, None) => 4.0 * p.f_max,
+        }
     }
 
     /// One controller tick (sample time Ts); `age` is the time since the inputs were sampled
@@ -735,7 +768,9 @@ impl Controller {
 
         // --- Section 3.3: position PID and the attitude set-points.
         let airborne = inp.pos[2] > 0.01 || r[2] > 0.01;
-        let sp = self.pid.step(&g.pos, &inp.pos, &inp.vel, &r, &dr, &ddr, e[2], v.m, v.g, &v.k_tr, ts, airborne);
+        let acc_max = self.thrust_available(g) / v.m;
+        let sp =
+            self.pid.step(&g.pos, &inp.pos, &inp.vel, &r, &dr, &ddr, e[2], v.m, v.g, &v.k_tr, ts, airborne, acc_max);
         self.filt[0].step(sp.phi_d, g.filter_wn, ts);
         self.filt[1].step(sp.theta_d, g.filter_wn, ts);
         // Four-rotor mode: the heading reference is the nearest equivalent of psi_ref (turns

@@ -70,9 +70,9 @@ fn total_loss_of_any_rotor_with_a_50_ms_motor_lag() {
 
 #[test]
 fn a_lag_the_controller_is_told_of_is_flown_far_beyond_one_it_is_not() {
-    // Not told, the spin mode is designed for half of LAG_DOUBT (10 ms): it flies 0 to 50 ms (60 ms
-    // survives, settling late) and loses the vehicle at 70 ms; told, it flies 70 ms, and a design
-    // for 50 ms holds plant lags of 25 and 75 ms.
+    // Not told, the spin mode is designed for half of LAG_DOUBT (10 ms): it flies 0 to 50 ms and
+    // loses the vehicle from 60 ms on; told, it flies 70 ms, and a design for 50 ms holds plant
+    // lags of 25 and 75 ms.
     let (_, m) = run(&total(2, 0.07, 0.0));
     assert!(m.lost, "70 ms not told: {m:?}");
     for (plant, told) in [(0.0, 0.0), (0.03, 0.0), (0.05, 0.0), (0.07, 0.07), (0.025, 0.05), (0.075, 0.05)] {

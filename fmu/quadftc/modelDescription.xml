@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="quadftc" guid="{d65adc79-35e6-5831-bc32-f0eb03f4bfd4}" description="Quadcopter fault diagnosis (adaptive sliding-mode Thau observer) and fault-tolerant control (adaptive sliding-mode attitude control with RBF, PID position control, reconfiguration after a total rotor loss) after Nguyen &amp; Hong, Energies 2019, 12(6), 1139" author="quadftc developers" version="0.1.0" generationTool="quadftc fmi2-cs" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="2.0" modelName="quadftc" guid="{59f43f20-d404-5b80-82b1-7b4b41a5a6e7}" description="Quadcopter fault diagnosis (adaptive sliding-mode Thau observer) and fault-tolerant control (adaptive sliding-mode attitude control with RBF, PID position control, reconfiguration after a total rotor loss) after Nguyen &amp; Hong, Energies 2019, 12(6), 1139" author="quadftc developers" version="0.1.0" generationTool="quadftc fmi2-cs" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="quadftc" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -524,12 +524,12 @@
       <Real unit="1" min="0" start="300"/>
     </ScalarVariable>
     <!-- index 114 -->
-    <ScalarVariable name="spin_aug_r_torque" valueReference="113" description="ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): LQR weight on the torque" causality="parameter" variability="fixed">
-      <Real unit="1" min="1e-12" start="100"/>
+    <ScalarVariable name="spin_aug_r_torque" valueReference="113" description="ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): LQR weight on the torque, with a lag told (motor_tau 0: 100)" causality="parameter" variability="fixed">
+      <Real unit="1" min="1e-12" start="300"/>
     </ScalarVariable>
     <!-- index 115 -->
-    <ScalarVariable name="spin_aug_r_min" valueReference="114" description="ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): below this yaw rate the spin-mode gain of this rate is used" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.1" max="40" start="5"/>
+    <ScalarVariable name="spin_aug_r_min" valueReference="114" description="ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): below this yaw rate the spin-mode gain of this rate is used, with a lag told (motor_tau 0: 5 rad/s)" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.1" max="40" start="5.5"/>
     </ScalarVariable>
     <!-- index 116 -->
     <ScalarVariable name="spin_boost" valueReference="115" description="ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): for this long after the switch the two remaining rotors give at least spin_boost_thrust (their torque first)" causality="parameter" variability="tunable">

@@ -386,16 +386,17 @@ variable_table! { V, OWN;
         "spin_aug_r_torque",
         SpinAugRTorque,
         "1",
-        100.0,
-        "ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): LQR weight on the torque"
+        300.0,
+        "ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): LQR weight on the torque, with a lag \
+         told (motor_tau 0: 100)"
     ).min(1e-12),
     SpinAugRMin = Variable::parameter(
         "spin_aug_r_min",
         SpinAugRMin,
         "rad/s",
-        5.0,
+        5.5,
         "ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): below this yaw rate the spin-mode gain \
-         of this rate is used"
+         of this rate is used, with a lag told (motor_tau 0: 5 rad/s)"
     ).min(0.1).max(40.0),
     SpinBoost = Variable::parameter(
         "spin_boost",
