@@ -4,7 +4,9 @@ resumes where it stopped; and on a `dask scheduler` with two `dask worker` proce
 127.0.0.1) one worker killed mid-run loses no run. Short flights (fault in [3, 5] s, 4 s after
 it) keep this around a minute."""
 import csv
+import json
 import math
+import shutil
 import signal
 import socket
 import subprocess
@@ -123,6 +125,20 @@ def test_a_campaign_resumes_without_rerunning(twice):
     r = rows(a)
     assert len(r) == 24 and r[:20] == first
     assert s["runs"] == 24
+
+
+def test_a_campaign_of_other_fmus_is_not_resumed(twice, tmp_path):
+    # Rows of another build must not be mixed with (or pass for) this build's.
+    a, _, _, _ = twice
+    out = tmp_path / "other"
+    shutil.copytree(a, out)
+    meta = json.loads((out / "campaign.json").read_text())
+    assert len(meta["build"]) == 16
+    meta["build"] = "0" * 16
+    (out / "campaign.json").write_text(json.dumps(meta))
+    with pytest.raises(SystemExit, match="other FMUs"):
+        run_campaign(24, 7, out, workers=2, **KW)
+    assert rows(out) == rows(a)
 
 
 def free_port():

@@ -27,7 +27,8 @@ through the fmpy harness. Both give the same rows. The FMU files, the catalogue 
 binary travel to the workers with the tasks. A run that raises is a failed row with its error;
 a task whose worker dies is run again by Dask on another worker, so no run is lost. Rows are
 appended to <out>/results.csv as tasks finish, so a campaign resumes: cases already there are
-skipped. At the end: results.csv in case order, summary.md, summary.json, campaign.png.
+skipped, if they are of the same build (build_id: the FMUs' contents and the catalogue; another
+build's directory is refused, so that old rows never pass for new ones). At the end: results.csv in case order, summary.md, summary.json, campaign.png.
 """
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ from __future__ import annotations
 import argparse
 import csv
 import hashlib
+import io
 import json
 import math
 import os
@@ -44,6 +46,7 @@ import sys
 import tempfile
 import time
 import traceback
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -405,6 +408,21 @@ def payload_files(engine: str) -> dict[str, bytes]:
     return files
 
 
+def build_id() -> str:
+    """A hash of the FMUs' contents (not the zip's timestamps) and the catalogue: a campaign resumes
+    only over rows of the same build."""
+    h = hashlib.sha256()
+    for name, data in sorted(payload_files("fmpy").items()):
+        h.update(name.encode())
+        if name.endswith(".fmu"):
+            with zipfile.ZipFile(io.BytesIO(data)) as z:
+                for m in sorted(z.namelist()):
+                    h.update(m.encode() + z.read(m))
+        else:
+            h.update(data)
+    return h.hexdigest()[:16]
+
+
 def run_campaign(runs: int, seed: int, out: Path, scheduler: str | None = None, workers: int | None = None,
                  window=(10.0, 20.0), after: float = 20.0, engine: str = "native", tell_motor_tau: str = "auto",
                  batch: int | None = None, inject_failure: list[int] = (), progress: bool = True) -> dict:
@@ -414,13 +432,15 @@ def run_campaign(runs: int, seed: int, out: Path, scheduler: str | None = None, 
     results = out / "results.csv"
     d = controller_defaults(fmu_path("quadftc"))
     tell = d["motor_tau"] if tell_motor_tau == "auto" else tell_motor_tau == "yes"
-    meta = {"runs": runs, "seed": seed, "window": list(window), "after": after, "tell_motor_tau": tell}
+    meta = {"runs": runs, "seed": seed, "window": list(window), "after": after, "tell_motor_tau": tell,
+            "build": build_id()}
     meta_path = out / "campaign.json"
     if meta_path.exists() and results.exists():
         old = json.loads(meta_path.read_text())
-        keys = ("seed", "window", "after", "tell_motor_tau")
+        keys = ("seed", "window", "after", "tell_motor_tau", "build")
         if {k: old.get(k) for k in keys} != {k: meta[k] for k in keys}:
-            raise SystemExit(f"{out} holds a campaign with other settings ({old}); use another --out")
+            raise SystemExit(f"{out} holds a campaign with other settings or of other FMUs ({old}, now {meta}); "
+                             "use another --out or remove it")
     meta_path.write_text(json.dumps(meta))
     cases = draw_cases(runs, seed, d["m"], d["g"], tell, window, after)
     for i in inject_failure:  # a testing aid: a mass below the FMU's minimum, which it must reject
