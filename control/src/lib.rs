@@ -190,8 +190,8 @@ impl LagFactors {
 
 /// The torque weight and design rate of the augmented spin-mode design when no lag is told
 /// (Config::spin_aug_design). A lag told is flown best with less torque (spin_aug_r_torque 300:
-/// at a low thrust margin torque costs thrust; a third fewer losses in the campaign's hard cases);
-/// untold, that design loses a 50 ms plant lag to a limit cycle, which these hold.
+/// at a low thrust margin torque costs thrust; a quarter fewer losses in the campaign's hard
+/// cases); untold, that design loses a 50 ms plant lag to a limit cycle, which these hold.
 pub const UNTOLD_R_TORQUE: f64 = 100.0;
 pub const UNTOLD_R_MIN: f64 = 5.0;
 
@@ -584,7 +584,7 @@ impl Controller {
         match (self.supervisor.reconfigured(), self.supervisor.partial()) {
             (Some(_), _) if p.ftc == FtcMode::Spin => (2.0 + p.opposite_fraction) * p.f_max,
             (Some(_), _) => 2.0 * p.f_max,
-            (None, Some(_)) => 2.0 * p.f_max * (1.0 + self.eta.max(g.partial.eta_min).clamp(0.0, 1.0)),
+            (None, Some(j)) => 2.0 * p.f_max * (1.0 + self.thrust_left(g)[j]),
             (None, None) => 4.0 * p.f_max,
         }
     }
