@@ -392,6 +392,18 @@ fn esc(s: &str) -> String {
 
 /// documentation/index.html: the model's description and a table of every variable.
 pub fn documentation_html<M: Model>(extra_html: &str) -> String {
+    let id = format!("GUID <code>{}</code>", crate::guid_of::<M>());
+    documentation_html_for::<M>(extra_html, "FMI 2.0", &id, |v| v.ty.name().to_string())
+}
+
+/// The page of [`documentation_html`] for a standard (`FMI 2.0`, `FMI 3.0`), with the FMU's
+/// identity (`GUID ..`, `instantiationToken ..`, HTML) and the standard's name of each type.
+pub fn documentation_html_for<M: Model>(
+    extra_html: &str,
+    standard: &str,
+    identity: &str,
+    type_name: impl Fn(&Variable) -> String,
+) -> String {
     let info = M::info();
     let mut rows = String::new();
     for v in M::variables() {
@@ -420,7 +432,7 @@ pub fn documentation_html<M: Model>(extra_html: &str) -> String {
         let cells = [
             format!("<code>{}</code>", esc(v.name)),
             v.vr.to_string(),
-            v.ty.name().to_string(),
+            type_name(v),
             causality(v.causality).to_string(),
             variability(v.variability).to_string(),
             esc(&unit),
@@ -438,8 +450,8 @@ pub fn documentation_html<M: Model>(extra_html: &str) -> String {
             "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{id}</title>\n<style>",
             "body{{font-family:sans-serif;max-width:70em;margin:auto}}",
             "td,th{{border-bottom:1px solid #ccc;padding:2px 6px;text-align:left}}</style></head>\n",
-            "<body><h1>{name}</h1>\n<p>{desc}</p>\n<p>FMI 2.0 Co-Simulation, modelIdentifier <code>{id}</code>, ",
-            "GUID <code>{guid}</code>. Default experiment: {start} s to {stop} s, step {step} s.</p>\n{extra}\n",
+            "<body><h1>{name}</h1>\n<p>{desc}</p>\n<p>{standard} Co-Simulation, modelIdentifier <code>{id}</code>, ",
+            "{identity}. Default experiment: {start} s to {stop} s, step {step} s.</p>\n{extra}\n",
             "<h2>Variables</h2>\n<table><tr><th>name</th><th>vr</th><th>type</th><th>causality</th>",
             "<th>variability</th><th>unit</th><th>start</th><th>description</th></tr>\n{rows}</table>\n",
             "</body></html>\n"
@@ -447,7 +459,8 @@ pub fn documentation_html<M: Model>(extra_html: &str) -> String {
         id = esc(info.model_identifier),
         name = esc(info.model_name),
         desc = esc(info.description),
-        guid = crate::guid_of::<M>(),
+        standard = esc(standard),
+        identity = identity,
         start = g(info.default_start),
         stop = g(info.default_stop),
         step = g(info.default_step),

@@ -140,10 +140,18 @@ pub fn model_description<M: Model>() -> String {
     s
 }
 
-/// Writes `<dir>/fmi3/<modelIdentifier>/modelDescription.xml`, which `cargo xtask fmu` zips with
-/// the binary into the FMI 3.0 FMU.
-pub fn write_stage<M: Model>(dir: &std::path::Path) -> std::io::Result<()> {
+/// documentation/index.html of the FMI 3.0 FMU: fmi2-cs's page with the instantiation token and
+/// the FMI 3.0 type names (the independent variable `time` is the standard's, not listed).
+pub fn documentation_html<M: Model>(extra_html: &str) -> String {
+    let id = format!("instantiationToken <code>{}</code>", instantiation_token::<M>());
+    fmi2_cs::xml::documentation_html_for::<M>(extra_html, "FMI 3.0", &id, |v| Ty::of(&v.ty).name().to_string())
+}
+
+/// Writes `<dir>/fmi3/<modelIdentifier>/modelDescription.xml` and `documentation/index.html`,
+/// which `cargo xtask fmu` zips with the binary into the FMI 3.0 FMU.
+pub fn write_stage<M: Model>(dir: &std::path::Path, extra_html: &str) -> std::io::Result<()> {
     let d = dir.join("fmi3").join(M::info().model_identifier);
-    std::fs::create_dir_all(&d)?;
-    std::fs::write(d.join("modelDescription.xml"), model_description::<M>())
+    std::fs::create_dir_all(d.join("documentation"))?;
+    std::fs::write(d.join("modelDescription.xml"), model_description::<M>())?;
+    std::fs::write(d.join("documentation/index.html"), documentation_html::<M>(extra_html))
 }

@@ -224,3 +224,15 @@ fn model_description_xml() {
     assert!(xml.contains("<InitialUnknown valueReference=\"13\" dependencies=\"\"/>"));
     assert!(!xml.contains("ScalarVariable") && !xml.contains("guid="));
 }
+
+#[test]
+fn the_documentation_page_is_that_of_fmi_3() {
+    // The same table as FMI 2.0's page, with the FMI 3.0 identity and type names.
+    let page = fmi3_cs::xml::documentation_html::<TestModel>("<p>extra</p>");
+    let token = instantiation_token::<TestModel>();
+    assert!(page.contains(&format!("FMI 3.0 Co-Simulation, modelIdentifier <code>fmi2testmodel</code>, instantiationToken <code>{token}</code>")), "{page}");
+    assert!(page.contains("<p>extra</p>") && page.contains("<td>Float64</td>") && !page.contains("<td>Real</td>"));
+    let fmi2 = fmi2_cs::xml::documentation_html::<TestModel>("<p>extra</p>");
+    assert!(fmi2.contains("FMI 2.0 Co-Simulation") && fmi2.contains(&format!("GUID <code>{token}</code>")));
+    assert_eq!(page.matches("<tr>").count(), fmi2.matches("<tr>").count());
+}

@@ -10,7 +10,8 @@ use crate::{add_file, R};
 /// The FMUs shipped with an FMI 3.0 interface too (the test model is only for the tests).
 pub const FMI3_FMUS: &[&str] = &["quadftc", "quadplant", "fmi2testmodel"];
 
-/// Writes `<out>/fmi3/<id>.fmu`: modelDescription.xml, binaries/x86_64-linux/<id>.so and, when
+/// Writes `<out>/fmi3/<id>.fmu`: modelDescription.xml, documentation/index.html,
+/// binaries/x86_64-linux/<id>.so and, when
 /// built, binaries/x86_64-windows/<id>.dll (FMI 3.0 platform tuples, section 2.5.1.1): the
 /// stripped libraries already zipped into the FMI 2.0 FMU.
 pub fn package(out: &Path, stage: &Path, id: &str, so: &Path, dll: Option<&Path>) -> R {
@@ -22,7 +23,9 @@ pub fn package(out: &Path, stage: &Path, id: &str, so: &Path, dll: Option<&Path>
     let path = dir.join(format!("{id}.fmu"));
     let f = fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut zip = zip::ZipWriter::new(f);
-    add_file(&mut zip, "modelDescription.xml", &stage.join("fmi3").join(id).join("modelDescription.xml"))?;
+    let s = stage.join("fmi3").join(id);
+    add_file(&mut zip, "modelDescription.xml", &s.join("modelDescription.xml"))?;
+    add_file(&mut zip, "documentation/index.html", &s.join("documentation/index.html"))?;
     add_file(&mut zip, &format!("binaries/x86_64-linux/{id}.so"), so)?;
     if let Some(dll) = dll {
         add_file(&mut zip, &format!("binaries/x86_64-windows/{id}.dll"), dll)?;

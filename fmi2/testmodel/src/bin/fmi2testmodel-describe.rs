@@ -2,9 +2,7 @@
 //! (`cargo xtask fmu` zips them with the binaries).
 fn main() -> std::io::Result<()> {
     let dir = std::env::args().nth(1).expect("usage: fmi2testmodel-describe <stage-dir>");
-    fmi2_cs::xml::write_stage::<fmi2_testmodel::TestModel>(
-        dir.as_ref(),
-        "<p>Test model of the runtime; not part of the product.</p>",
-    )?;
-    fmi3_cs::xml::write_stage::<fmi2_testmodel::TestModel>(dir.as_ref())
+    let doc = "<p>Test model of the runtime; not part of the product.</p>";
+    fmi2_cs::xml::write_stage::<fmi2_testmodel::TestModel>(dir.as_ref(), doc)?;
+    fmi3_cs::xml::write_stage::<fmi2_testmodel::TestModel>(dir.as_ref(), doc)
 }
