@@ -393,7 +393,11 @@ def test_fmi3_fmu_layout():
             with zipfile.ZipFile(fmu2_path(name)) as z2:
                 win = f"binaries/win64/{name}.dll" in z2.namelist()
                 assert sorted(z.namelist()) == [f"binaries/x86_64-linux/{name}.so"] + (
-                    [f"binaries/x86_64-windows/{name}.dll"] if win else []) + ["modelDescription.xml"]
+                    [f"binaries/x86_64-windows/{name}.dll"] if win else []) + [
+                    "documentation/index.html", "modelDescription.xml"]
+                doc = z.read("documentation/index.html").decode()
+                assert "FMI 3.0 Co-Simulation" in doc and "<td>Float64</td>" in doc
+                assert doc.count("<tr>") == z2.read("documentation/index.html").decode().count("<tr>")
                 assert z.read(f"binaries/x86_64-linux/{name}.so") == z2.read(f"binaries/linux64/{name}.so")
                 if win:
                     assert z.read(f"binaries/x86_64-windows/{name}.dll") == z2.read(f"binaries/win64/{name}.dll")
