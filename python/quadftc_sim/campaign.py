@@ -27,8 +27,9 @@ through the fmpy harness. Both give the same rows. The FMU files, the catalogue 
 binary travel to the workers with the tasks. A run that raises is a failed row with its error;
 a task whose worker dies is run again by Dask on another worker, so no run is lost. Rows are
 appended to <out>/results.csv as tasks finish, so a campaign resumes: cases already there are
-skipped, if they are of the same build (build_id: the FMUs' contents and the catalogue; another
-build's directory is refused, so that old rows never pass for new ones). At the end: results.csv in case order, summary.md, summary.json, campaign.png.
+skipped, if they are of the same build (build_id: the FMUs and the catalogue; another build's
+directory is refused, so that old rows never pass for new ones). At the end: results.csv in case
+order, summary.md, summary.json, campaign.png.
 """
 
 from __future__ import annotations
@@ -36,7 +37,6 @@ from __future__ import annotations
 import argparse
 import csv
 import hashlib
-import io
 import json
 import math
 import os
@@ -46,7 +46,6 @@ import sys
 import tempfile
 import time
 import traceback
-import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -409,17 +408,11 @@ def payload_files(engine: str) -> dict[str, bytes]:
 
 
 def build_id() -> str:
-    """A hash of the FMUs' contents (not the zip's timestamps) and the catalogue: a campaign resumes
-    only over rows of the same build."""
+    """A hash of the FMU files (zipped with fixed timestamps, so a rebuild of the same code gives
+    the same bytes) and the catalogue: a campaign resumes only over rows of the same build."""
     h = hashlib.sha256()
     for name, data in sorted(payload_files("fmpy").items()):
-        h.update(name.encode())
-        if name.endswith(".fmu"):
-            with zipfile.ZipFile(io.BytesIO(data)) as z:
-                for m in sorted(z.namelist()):
-                    h.update(m.encode() + z.read(m))
-        else:
-            h.update(data)
+        h.update(name.encode() + data)
     return h.hexdigest()[:16]
 
 
