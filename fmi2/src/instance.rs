@@ -142,6 +142,8 @@ pub struct Instance<M: Model> {
     start_time: f64,
     stop_time: Option<f64>,
     /// Set by setters before ExitInitializationMode: initialize() must run before a getter.
+    /// After it, set by a setter of an input: the model answers them (`Model::answer`) before a
+    /// getter, and fmi2DoStep clears it.
     dirty: bool,
     store: Store,
     model: M,
@@ -400,11 +402,16 @@ impl<M: Model> Instance<M> {
         })
     }
 
-    /// Runs initialize() if a setter changed something since it last ran.
+    /// Runs initialize() if a setter changed something since it last ran; between steps,
+    /// Model::answer if an input was set since the last step or answer (direct feedthrough).
     fn ensure_initialized(&mut self) -> Result<(), String> {
-        if self.dirty && matches!(self.state, State::InitializationMode) {
+        if self.dirty && matches!(self.state, State::InitializationMode | State::StepComplete) {
             let mut log = Log::new(&mut self.logger);
-            self.model.initialize(&mut self.store, self.start_time, &mut log).map_err(|e| e.0)?;
+            if self.state == State::InitializationMode {
+                self.model.initialize(&mut self.store, self.start_time, &mut log).map_err(|e| e.0)?;
+            } else {
+                self.model.answer(&mut self.store, self.time, &mut log).map_err(|e| e.0)?;
+            }
             self.check_computed()?;
             self.dirty = false;
         }
@@ -552,7 +559,10 @@ impl<M: Model> Instance<M> {
         for (&vr, &x) in vrs.iter().zip(vals) {
             apply(&mut self.store, vr as usize, x);
         }
-        if matches!(self.state, State::Instantiated | State::InitializationMode) {
+        if matches!(self.state, State::Instantiated | State::InitializationMode)
+            || (self.state == State::StepComplete
+                && vrs.iter().any(|&vr| self.variable(vr).is_some_and(|v| v.causality == Causality::Input)))
+        {
             self.dirty = true;
         }
         Ok(())
@@ -831,6 +841,7 @@ impl<M: Model> Instance<M> {
             inst.model.check_step(&inst.store, tc, h).map_err(|e| e.0)?;
             let mut log = Log::new(&mut inst.logger);
             inst.model.do_step(&mut inst.store, tc, h, &mut log).map_err(|e| e.0)?;
+            inst.dirty = false;
             inst.check_computed()?;
             // The importer's point plus the step: no drift between the two clocks.
             inst.time = t1;

@@ -453,6 +453,14 @@ pub trait Model: Clone + Send + Serialize + for<'de> Deserialize<'de> + 'static 
     /// Advances from `t` to `t + h`. Inputs and tunable parameters are read from `io`; outputs
     /// are written to it. Must not allocate.
     fn do_step(&mut self, io: &mut Store, t: f64, h: f64, log: &mut Log) -> Result<(), ModelError>;
+    /// Direct feedthrough: called before a getter reads values when an input was set since the
+    /// last step (or the last answer) at communication point `t`, so that outputs which depend
+    /// on the inputs answer them. The default does nothing (outputs depend on the state only).
+    /// Must not allocate.
+    fn answer(&mut self, io: &mut Store, t: f64, log: &mut Log) -> Result<(), ModelError> {
+        let _ = (io, t, log);
+        Ok(())
+    }
     /// Checks a restored model (fmi2SetFMUstate, fmi2DeSerializeFMUstate) for consistency; the
     /// runtime has already checked the bytes and its own part of the state. An Err refuses it.
     fn validate(&self) -> Result<(), ModelError> {

@@ -236,3 +236,19 @@ fn the_documentation_page_is_that_of_fmi_3() {
     assert!(fmi2.contains("FMI 2.0 Co-Simulation") && fmi2.contains(&format!("GUID <code>{token}</code>")));
     assert_eq!(page.matches("<tr>").count(), fmi2.matches("<tr>").count());
 }
+
+#[test]
+fn step_mode_getters_answer_the_inputs_set_since_the_step() {
+    // Direct feedthrough through the FMI 3.0 interface: the core's Model::answer, once per set.
+    let (mut i, log) = instance();
+    i.set_debug_logging(true, &["testmodel"]).unwrap();
+    i.enter_initialization_mode(None, 1.0, None).unwrap();
+    i.exit_initialization_mode().unwrap();
+    i.do_step(1.0, 0.5, true).unwrap();
+    i.set_float64(&[V::U as u32], &[4.0]).unwrap();
+    let mut y = [0.0];
+    i.get_float64(&[V::Y as u32], &mut y).unwrap();
+    i.get_float64(&[V::Y as u32], &mut y).unwrap();
+    let answers: Vec<String> = log.lock().unwrap().iter().filter(|m| m.contains("answer at")).cloned().collect();
+    assert_eq!(answers, ["answer at t = 1.5 with u = 4"]);
+}

@@ -156,6 +156,11 @@ impl Model for TestModel {
         log.info(Category::model(0), format_args!("step {} to t = {t1} (100% done of this step)", self.steps));
         Ok(())
     }
+    /// Logs the call only: no output of this model depends on an input between steps.
+    fn answer(&mut self, io: &mut Store, t: f64, log: &mut Log) -> Result<(), ModelError> {
+        log.info(Category::model(0), format_args!("answer at t = {t} with u = {}", io.real(V::U)));
+        Ok(())
+    }
     fn validate(&self) -> Result<(), ModelError> {
         if self.y.is_finite() && self.steps >= 0 {
             Ok(())

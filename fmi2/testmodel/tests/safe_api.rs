@@ -68,6 +68,37 @@ fn a_whole_experiment_with_every_value_type() {
 }
 
 #[test]
+fn model_answer_runs_before_a_getter_once_per_set_of_inputs_between_steps() {
+    let (mut i, lines) = instance("t");
+    i.set_debug_logging(true, &["testmodel"]).unwrap();
+    let answers = |l: &Lines| l.lock().unwrap().iter().filter(|(_, m)| m.contains("answer at")).count();
+    i.setup_experiment(None, 0.0, None).unwrap();
+    i.enter_initialization_mode().unwrap();
+    i.set_real(&[V::U as u32], &[1.0]).unwrap();
+    let _ = real(&mut i, V::Y);
+    i.exit_initialization_mode().unwrap();
+    assert_eq!(answers(&lines), 0, "initialize() answers the inputs of Initialization Mode");
+    let _ = real(&mut i, V::Y);
+    i.set_real(&[V::K as u32], &[2.0]).unwrap();
+    let _ = real(&mut i, V::Y);
+    assert_eq!(answers(&lines), 0, "no input set, or a parameter only");
+    i.set_real(&[V::U as u32], &[3.0]).unwrap();
+    assert_eq!(answers(&lines), 0, "a setter does not answer: the getter does");
+    let _ = real(&mut i, V::Y);
+    let _ = real(&mut i, V::Y);
+    assert_eq!(answers(&lines), 1, "once for the inputs set");
+    i.set_real(&[V::U as u32], &[4.0]).unwrap();
+    let mut b = [false];
+    i.get_boolean(&[V::BOut as u32], &mut b).unwrap();
+    assert_eq!(answers(&lines), 2, "again for inputs set again, from any getter");
+    assert!(lines.lock().unwrap().iter().any(|(_, m)| m.contains("answer at t = 0 with u = 4")));
+    i.set_real(&[V::U as u32], &[5.0]).unwrap();
+    i.do_step(0.0, 0.1, true).unwrap();
+    let _ = real(&mut i, V::Y);
+    assert_eq!(answers(&lines), 2, "fmi2DoStep takes inputs not answered as they are");
+}
+
+#[test]
 fn an_illegal_call_is_an_error_that_names_the_state_and_only_reset_recovers() {
     let (mut i, l) = instance("t");
     let e = i.do_step(0.0, 0.1, true).unwrap_err();
