@@ -201,7 +201,7 @@ def test_the_thrust_margin():
     row = {"f_max_x_hover": "2.2", "loss": "1.0", "mass_ratio": "1.1"}
     assert thrust_margin(row) == pytest.approx(1.0)
     assert thrust_margin({"f_max_x_hover": "4", "loss": "0.5", "mass_ratio": "1"}) == pytest.approx(3.0)
-    assert effective_delay({"step": "0.02", "motor_tau": "0.05"}) == pytest.approx(0.08)
+    assert effective_delay({"step": "0.02", "motor_tau": "0.05"}) == pytest.approx(0.06)
 
 
 def test_wilson_interval():

@@ -4,7 +4,10 @@ schemas fmpy ships and carry OMSimulator's annotation; every parameter set is it
 from start values) meet the catalogue's bounds in fmpy's SSP runner and in OSP libcosim (from the
 .ssd and from OspSystemStructure.xml); and they agree with the catalogue entry run in fmpy.
 
-Stepping order: libcosim, like the harness, feeds the controller the plant's initial outputs
+Stepping order: fmpy's SSP runner and libcosim read every output before they set the inputs, so
+the controller's command is that of its last tick, not the answer to the measurement just set
+(direct feedthrough, docs/design.md); they are compared with the harness exchanging the same way
+(outputs_first). libcosim, like the harness, feeds the controller the plant's initial outputs
 after initialization: the trajectories agree to a micrometre. fmpy's SSP runner starts every
 connector at 0, so on the first step the controller sees z = 0 and asks for F_max for 1 ms:
 its trajectories differ from the harness by a fraction of a millimetre."""
@@ -27,7 +30,18 @@ NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
 
 @pytest.fixture(scope="module")
 def reference():
-    return catalogue_run("scenario1_physical")
+    return catalogue_run("scenario1_physical", outputs_first=True)
+
+
+def test_at_1_ms_steps_the_exchange_order_changes_the_drop_by_less_than_a_tenth_of_a_millimetre(reference):
+    # One tick of delay more (outputs read first) costs nothing measurable at 1 ms; at 20 ms
+    # it is most of the drop (fmu/quadftc/tests/feedthrough.rs).
+    t, v = catalogue_run("scenario1_physical")
+    th, h = reference
+    tf = CAT.spec("ssp_scenario1_physical").fault_time()
+    drop = lambda tt, z: np.max(1.0 - z[tt >= tf])
+    a, b = drop(t, v["z"]), drop(th, h["z"])
+    assert 0.005 < a < 0.009 and abs(a - b) < 1e-4, (a, b)
 
 
 def check(name, t, v):

@@ -239,7 +239,7 @@ pub struct Gains {
 }
 
 /// The controller's inputs at one tick (the plant outputs and the references).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Inputs {
     pub euler: Vector3<f64>,
     pub euler_rates: Vector3<f64>,
@@ -293,6 +293,18 @@ pub enum Event {
     },
 }
 
+/// What a tick's inputs are (Controller::tick).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Sample {
+    /// a new measurement, and the plant will hold this tick's command over the step (the
+    /// master read the outputs after setting the inputs)
+    Answered,
+    /// a new measurement, but the plant already holds a command read before it
+    Late,
+    /// the measurement of an earlier tick, held
+    Held,
+}
+
 /// The controller's whole state (part of the FMU state).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Controller {
@@ -344,6 +356,13 @@ pub struct Controller {
     pub yaw_drag: f64,
     /// spin-mode gain schedules, one per failed rotor (computed at initialization, ftc_mode 2)
     pub spin: Vec<Schedule>,
+    /// Spin mode entered from the four-rotor mode: the thrust [N] the partially failed rotor
+    /// and its opposite each still give in it (0 after a total loss)
+    pub spin_extra: f64,
+    /// the tick of the current communication point has run (`answer`, or tick 0)
+    pub answered: bool,
+    /// the command the plant holds over the current step, as `advance` was told it
+    pub held_next: Vector4<f64>,
     /// emergency landing: altitude and time where the descent started
     pub landing: Option<(f64, f64)>,
     pub out: Outputs,
@@ -389,11 +408,15 @@ impl Controller {
             yaw_given_up: false,
             yaw_drag: 0.0,
             spin,
+            spin_extra: 0.0,
+            answered: false,
+            held_next: if p.thrust_limits { hover.map(|f| f.min(p.f_max)) } else { hover },
             landing: None,
             out: Outputs::default(),
             lags: LagFactors::new(&cfg),
         };
-        c.tick(g, inp, 0.0);
+        c.tick(g, inp, Sample::Answered);
+        c.answered = true;
         Ok(c)
     }
 
@@ -435,27 +458,56 @@ impl Controller {
         Ok((alloc, obs_gains, spin))
     }
 
-    /// Advances the controller over a communication step of length `h` with the inputs held:
-    /// a tick at every k Ts (since the start) within the step. Refuses, before any work, a
-    /// step that would need more than `max_step_ticks` ticks. `on_event(k, event)` reports what
-    /// tick k detected.
+    /// The tick at the current communication point, with its new measurement `inp` (once per
+    /// point; None if it has run, or if no tick lies within Ts of the point). Called when the
+    /// master reads the outputs after setting the inputs (direct feedthrough): the command
+    /// answers the measurement of its own point, and the plant holds it over the step.
+    pub fn answer(&mut self, g: &Gains, inp: &Inputs) -> Option<(u64, Event)> {
+        self.sample(g, inp, Sample::Answered)
+    }
+
+    fn sample(&mut self, g: &Gains, inp: &Inputs, how: Sample) -> Option<(u64, Event)> {
+        if self.answered {
+            return None;
+        }
+        self.answered = true;
+        // The first tick at or after the point, if it lies within Ts of it (at steps shorter
+        // than Ts it may have run already).
+        if self.ticks_before(self.elapsed + self.cfg.ts) <= self.ticks {
+            return None;
+        }
+        self.ticks += 1;
+        Some((self.ticks, self.tick(g, inp, how)))
+    }
+
+    /// The number of the last tick strictly before time `t` since the start, with a tolerance
+    /// that does not grow with the absolute time (a step meant to end on a tick does, whatever
+    /// the float sums of h).
+    fn ticks_before(&self, t: f64) -> u64 {
+        let x = t / self.cfg.ts;
+        ((x - 1e-6 - 1e-12 * x).ceil() - 1.0).max(0.0) as u64
+    }
+
+    /// Advances the controller over a communication step of length `h` with the inputs `inp`
+    /// of its start held and the plant holding `held` (the command the master read last): the
+    /// tick at the start with the new measurement (unless `answer` ran it), then a tick at every
+    /// k Ts (since the start) strictly within the step; the one at its end is the next point's.
+    /// Refuses, before any work, a step that would need more than `max_step_ticks` ticks.
+    /// `on_event(k, event)` reports what tick k detected.
     pub fn advance(
         &mut self,
         g: &Gains,
         inp: &Inputs,
         h: f64,
+        held: &Vector4<f64>,
         mut on_event: impl FnMut(u64, Event),
     ) -> Result<(), String> {
         let ts = self.cfg.ts;
         let end = self.elapsed + h;
-        // Tolerance in ticks: a step meant to end on a tick does (float sums of h), and it
-        // does not grow with the absolute time.
-        let x = end / ts;
-        let last = (x + 1e-6 + 1e-12 * x).floor();
-        if !(h.is_finite() && h >= 0.0 && last.is_finite()) {
+        if !(h.is_finite() && h >= 0.0 && (end / ts).is_finite()) {
             return Err(format!("the step h = {h} is not a finite non-negative time"));
         }
-        let last = last.max(0.0) as u64;
+        let last = self.ticks_before(end);
         let n = last.saturating_sub(self.ticks);
         if n > self.cfg.max_step_ticks {
             return Err(format!(
@@ -463,15 +515,20 @@ impl Controller {
                 self.cfg.max_step_ticks
             ));
         }
-        for _ in 0..n {
-            let k = self.ticks + 1;
-            self.ticks = k;
-            // The inputs were sampled at the start of the step; the first tick is at most Ts later.
-            let age = (k as f64 * ts - self.elapsed - ts).max(0.0);
-            let ev = self.tick(g, inp, age);
+        // A measurement not answered: its tick runs now, but the plant already holds the
+        // command read before it.
+        self.held_next = *held;
+        if let Some((k, ev)) = self.sample(g, inp, Sample::Late) {
             on_event(k, ev);
         }
+        self.applied = *held;
+        while self.ticks < last {
+            self.ticks += 1;
+            let ev = self.tick(g, inp, Sample::Held);
+            on_event(self.ticks, ev);
+        }
         self.elapsed = end;
+        self.answered = false;
         Ok(())
     }
 
@@ -500,11 +557,16 @@ impl Controller {
             return Err("an output or the previous command is not finite".into());
         }
         // The real-motor states: finite, the effectiveness in [0, 1].
-        let motor = [self.applied, self.f_prod, self.f_prod_sample, self.f_eq, self.f_prod_doubt, o.loe];
+        let motor =
+            [self.applied, self.held_next, self.f_prod, self.f_prod_sample, self.f_eq, self.f_prod_doubt, o.loe];
         let finite_motor = motor.iter().flat_map(|x| x.iter()).all(|x| x.is_finite())
             && self.step_est.is_finite()
             && self.step_doubt.is_finite();
-        if !finite_motor || !self.yaw_drag.is_finite() || !(0.0..=1.0).contains(&self.eta) {
+        if !finite_motor
+            || !self.yaw_drag.is_finite()
+            || !(0.0..=1.0).contains(&self.eta)
+            || !(0.0..=self.cfg.f_max).contains(&self.spin_extra)
+        {
             return Err("a state of the motor model, the step estimate or the four-rotor mode is not finite".into());
         }
         if !(0..=2).contains(&o.ftc_state) {
@@ -566,7 +628,7 @@ impl Controller {
     pub fn thrust_left(&self, g: &Gains) -> Vector4<f64> {
         let mut left = Vector4::repeat(1.0);
         if let Some(j) = self.supervisor.reconfigured() {
-            left[j] = 0.0;
+            left[j] = if self.spin_extra > 0.0 { self.eta } else { 0.0 };
         } else if let Some(j) = self.supervisor.partial() {
             left[j] = self.eta.max(g.partial.eta_min).clamp(0.0, 1.0);
         }
@@ -582,62 +644,43 @@ impl Controller {
             return f64::INFINITY;
         }
         match (self.supervisor.reconfigured(), self.supervisor.partial()) {
-            (Some(_), _) if p.ftc == FtcMode::Spin => (2.0 + p.opposite_fraction) * p.f_max,
+            (Some(_), _) if p.ftc == FtcMode::Spin => (2.0 + p.opposite_fraction) * p.f_max + 2.0 * self.spin_extra,
             (Some(_), _) => 2.0 * p.f_max,
             (None, Some(j)) => 2.0 * p.f_max * (1.0 + self.thrust_left(g)[j]),
             (None, None) => 4.0 * p.f_max,
         }
     }
 
-    /// One controller tick (sample time Ts); `age` is the time since the inputs were sampled
-    /// (they are held over a communication step).
-    pub fn tick(&mut self, g: &Gains, inp: &Inputs, age: f64) -> Event {
+    /// One controller tick (sample time Ts); `how`: whether `inp` is a new measurement (taken
+    /// at this tick) and whether this tick's command is the one the plant will hold.
+    pub fn tick(&mut self, g: &Gains, inp: &Inputs, how: Sample) -> Event {
         let p = self.cfg;
         let t = self.ticks as f64 * p.ts;
         let inp = &Controller::measured(&p, inp);
         let v = &p.vehicle;
         let ts = p.ts;
-        // --- Motor model. The first tick after a communication point sees the command the
-        // plant holds until the next one (the last output); the later ticks' commands of the
-        // same step are never applied. Through the lag (exact for a held command, the plant's
-        // own discretisation, updated before use as the plant updates before its sub-step)
-        // this is the thrust the rotors give if healthy. With motor_tau = 0 and 1 ms steps it
-        // is the previous command, as before.
-        let fresh = age < 0.5 * ts;
-        if fresh {
-            self.applied = self.cmd_prev;
-            self.f_prod_sample = self.f_prod;
-        }
-        // The rotors' speeds follow the thrust they give: a rotor handled as failed at what is
-        // left of it (the plant's loss scales the thrust, and its speed with it).
-        let left = self.thrust_left(g);
-        let omega_before = v.omega_r(&self.f_prod.component_mul(&left));
-        if p.motor_tau > 0.0 {
-            self.f_prod = lag_towards(&self.f_prod, &self.applied, self.lags.motor);
-        } else {
-            self.f_prod = self.applied;
-        }
+        let fresh = how != Sample::Held;
+        // --- Motor model: f_prod is the thrust the rotors give if healthy over the interval
+        // ((k - 1) Ts, k Ts] that ends at this tick, modelled at the end of the last tick with
+        // the command the plant held over it (below).
         let f_prod = self.f_prod;
-        self.f_prod_doubt = lag_towards(&self.f_prod_doubt, &self.applied, self.lags.doubt);
+        if fresh {
+            self.f_prod_sample = f_prod;
+        }
         let omega = v.omega_r(&f_prod);
-        // The reaction of the modelled speed change on the body, -J_m dOmega/dt about z (a jump
-        // when the lag is not told: the plant spreads the same impulse over its own lag).
-        let reaction =
-            if p.rotor_reaction { -v.j_m * (v.omega_r(&f_prod.component_mul(&left)) - omega_before) / ts } else { 0.0 };
         let (e, de) = (inp.euler, inp.euler_rates);
 
         // --- Section 3.1: fault diagnosis, with the wrench the rotors give if healthy.
         let w = self.alloc.wrench(&f_prod);
         let u_obs = Vector4::new(w[1], w[2], w[3], w[0]);
         let xi = known_accelerations(v, &de, omega);
-        let mut delta = fdi::known_term(v, &xi, &e, inp.vel[2], w[0]);
-        delta[2] += reaction / v.iz;
         let y = observer_y(inp);
         // Multi-rate fault estimate: the observer of eq. (19) corrects every tick (with the
         // measurement held between communication points, as before: its gains, 425 1/s in
         // roll, are beyond what a 20 ms sampling carries). Beside it the step residual
         // (fdi::StepResidual), twice: with the modelled produced thrust and with a lag longer by
-        // LAG_DOUBT.
+        // LAG_DOUBT. Both are corrected here with the measurement and predicted at the end of the
+        // tick with the command the plant holds next, which may be this tick's.
         if fresh {
             self.step_est.measured(&self.obs_gains, &y, self.step_ticks, ts);
             self.step_doubt.measured(&self.obs_gains, &y, self.step_ticks, ts);
@@ -646,14 +689,11 @@ impl Controller {
             }
             self.step_ticks = 0;
         }
-        self.step_est.predict(&self.obs_gains, &f_prod, &u_obs, &delta, ts);
         let (fd, wd) = (self.f_prod_doubt, self.alloc.wrench(&self.f_prod_doubt));
         // The observer's input order (U_phi, U_theta, U_psi, U_T) under the doubted lag.
         let u_doubt = Vector4::new(wd[1], wd[2], wd[3], wd[0]);
-        self.step_doubt.predict(&self.obs_gains, &fd, &u_doubt, &delta, ts);
-        self.step_ticks = self.step_ticks.saturating_add(1);
         self.f_eq = self.observer.injection(&self.obs_gains, &y);
-        self.observer.step(&self.obs_gains, &y, &u_obs, &delta, ts);
+        let correction = self.observer.correct(&self.obs_gains, &y, ts);
         let f_o = fdi::lost_thrust(&self.alloc.e_inv, &self.observer.f_hat);
         // The torque estimate of the loss of effectiveness: from the injection at short steps,
         // from the step residual at communication steps of 3 Ts and more.
@@ -693,7 +733,7 @@ impl Controller {
         // step: in the physical FTC a flag needs the same rotor's torque estimate above the
         // partial-loss level.
         let allow: [bool; 4] = if long_steps || partial_on { loe.map(|l| l > pr.level).into() } else { [true; 4] };
-        let mut flagged = self.indicators.update(&g.rule, &f_o, &f_prod, &at_max, age == 0.0, &allow);
+        let mut flagged = self.indicators.update(&g.rule, &f_o, &f_prod, &at_max, fresh, &allow);
         if partial_on && flagged.is_none() && self.indicators.failed.is_none() {
             // Partial losses: the torque estimate above its level for n_ticks.
             let mut best: Option<usize> = None;
@@ -747,6 +787,23 @@ impl Controller {
             // past total_level is a total loss (a flag a tick or two early reads it still rising).
             let total = reads_total(self.indicators.level[j], loe[j]);
             if total || self.escalate_count >= pr.n_escalate {
+                // What four rotors cannot hold, the spin mode flies with what is left of the
+                // failed rotor (matched by its opposite, so the two give no torque about their
+                // axis), a share of the estimate kept for its error; none after a total loss.
+                // The estimate counts only once it has settled (a 0.93 loss escalated at once
+                // read 0.84: the failed rotor then gave half what its opposite matched).
+                self.eta = self.eta.clamp(0.0, 1.0);
+                let settled = t - self.supervisor.t_switch >= SPIN_EXTRA_SETTLE;
+                self.spin_extra =
+                    if total || !settled || p.ftc != FtcMode::Spin || !p.thrust_limits || self.eta < SPIN_EXTRA_ETA_MIN
+                    {
+                        0.0
+                    } else {
+                        // only what the pair lacks for a margin of SPIN_EXTRA_MARGIN: a mismatch of the
+                        // two is a torque the spin mode can only steer around
+                        let short = 0.5 * (SPIN_EXTRA_MARGIN * v.m * v.g - 2.0 * p.f_max);
+                        (SPIN_EXTRA_SHARE * self.eta * p.f_max).min(short.max(0.0))
+                    };
                 self.supervisor.escalate(t);
                 event = Event::Escalated { rotor: j, eta: self.eta };
             }
@@ -775,9 +832,11 @@ impl Controller {
         self.filt[1].step(sp.theta_d, g.filter_wn, ts);
         // Four-rotor mode: the heading reference is the nearest equivalent of psi_ref (turns
         // given up are never unwound), or, while the rotors cannot give the yaw torque asked
-        // for, the heading itself: the yaw loop then only damps the turn (a reference pulling
-        // it round would flip its demand each half turn).
-        let psi_ref = match (partial, self.yaw_given_up) {
+        // for or the vehicle still turns faster than YAW_RESUME_RATE, the heading itself: the
+        // yaw loop then only damps the turn (a reference pulling it round would flip its demand
+        // each half turn, and past half a turn pull it on: a 0.59 loss at 2.2 x hover spun up
+        // from 2 to 7 rad/s that way and was lost).
+        let psi_ref = match (partial, self.yaw_given_up || de[2].abs() > YAW_RESUME_RATE) {
             (Some(_), true) => e[2],
             (Some(_), false) => e[2] + wrap_pi(inp.psi_ref - e[2]),
             (None, _) => inp.psi_ref,
@@ -794,18 +853,24 @@ impl Controller {
             // Motor states of the augmented design: the produced torques of the healthy-rotor
             // model (the failed rotor gives nothing), at the measurement for the delayed design,
             // and the torque command the plant holds (zero gains where a design has no such state).
+            // (the failed rotor gives what is left of it: nothing after a total loss)
+            let left_j = self.thrust_left(g)[j];
             let mut fp = if p.delayed() { self.f_prod_sample } else { f_prod };
-            fp[j] = 0.0;
+            fp[j] *= left_j;
             let wp = self.alloc.wrench(&fp);
-            let mut fa = self.applied;
-            fa[j] = 0.0;
+            // The torque command held over the coming step: decided before this measurement
+            // (Late), the one of this step (Held), or none yet: this tick's command is it
+            // (Answered, the design without the step's delay).
+            let mut fa = if how == Sample::Late { self.held_next } else { self.applied };
+            fa[j] *= left_j;
             let wa = self.alloc.wrench(&fa);
             let motor = [wp[1 + geo.axis], wp[2 - geo.axis], wa[1 + geo.axis]];
-            let (tau, u_t) = spin::control(s, v, &sp.acc, &rot, &inp.body_rates, &motor);
+            let (tau, u_t) = spin::control(s, v, &sp.acc, &rot, &inp.body_rates, &motor, how == Sample::Answered);
             u[0] = u_t;
             u[1 + geo.axis] = tau;
             let mut f = Vector4::zeros();
-            let mut half = u_t / (2.0 + p.opposite_fraction);
+            let extra = self.spin_extra;
+            let mut half = (u_t - 2.0 * extra).max(0.0) / (2.0 + p.opposite_fraction);
             let mut d = tau / (2.0 * v.l);
             if p.augmented() && p.thrust_limits {
                 if t - self.supervisor.t_switch < g.spin_boost {
@@ -814,7 +879,7 @@ impl Controller {
                     // torque turns the roll rate the spinning-down rotors leave, the yaw spin
                     // builds faster, and the climb offsets the drop; capped in m g so that a
                     // high F_max does not make it a climb.
-                    half = half.max(g.spin_boost_thrust * v.m * v.g / 2.0).min(p.f_max);
+                    half = half.max(g.spin_boost_thrust * v.m * v.g / 2.0 - extra).min(p.f_max);
                 }
                 // Torque before thrust: tilted, the thrust is worth little, and two rotors at
                 // F_max have no torque left. The difference is kept (at most F_max / 2 each
@@ -824,7 +889,10 @@ impl Controller {
             }
             f[geo.pair.0] = half - d;
             f[geo.pair.1] = half + d;
-            f[geo.opposite] = p.opposite_fraction * half;
+            f[geo.opposite] = p.opposite_fraction * half + extra;
+            if extra > 0.0 {
+                f[j] = extra / left_j;
+            }
             f
         } else {
             // --- Section 3.2: ASMC with RBF per axis; yaw given up after eq. (56).
@@ -896,10 +964,11 @@ impl Controller {
                 saturated[i] = raw[i] <= 0.0 || raw[i] >= p.f_max;
             }
         }
-        if let Some(j) = reconf {
+        if let (Some(j), true) = (reconf, self.spin_extra == 0.0) {
             f_cmd[j] = 0.0;
         }
         self.cmd_prev = f_cmd;
+        self.predict_next(g, inp, how, &f_cmd, &correction);
         self.out = Outputs {
             f_cmd,
             u,
@@ -923,6 +992,59 @@ impl Controller {
         event
     }
 }
+
+impl Controller {
+    /// The end of a tick: the motor model, the observer and the step residuals over the next
+    /// interval (k Ts, (k + 1) Ts], with the command the plant holds over it: this tick's if it
+    /// answers the measurement (`f_cmd`), the one read before the measurement (Late), or the
+    /// step's (Held). Through the lag (exact for a held command, the plant's own
+    /// discretisation) this is the thrust the rotors give if healthy.
+    fn predict_next(&mut self, g: &Gains, inp: &Inputs, how: Sample, f_cmd: &Vector4<f64>, c: &fdi::Correction) {
+        let (p, ts) = (self.cfg, self.cfg.ts);
+        let v = &p.vehicle;
+        let next = match how {
+            Sample::Answered => *f_cmd,
+            Sample::Late => self.held_next,
+            Sample::Held => self.applied,
+        };
+        self.applied = next;
+        // The rotors' speeds follow the thrust they give: a rotor handled as failed at what is
+        // left of it (the plant's loss scales the thrust, and its speed with it).
+        let left = self.thrust_left(g);
+        let omega_before = v.omega_r(&self.f_prod.component_mul(&left));
+        self.f_prod = if p.motor_tau > 0.0 { lag_towards(&self.f_prod, &next, self.lags.motor) } else { next };
+        self.f_prod_doubt = lag_towards(&self.f_prod_doubt, &next, self.lags.doubt);
+        let f = self.f_prod;
+        // The reaction of the modelled speed change on the body, -J_m dOmega/dt about z (a jump
+        // when the lag is not told: the plant spreads the same impulse over its own lag).
+        let reaction =
+            if p.rotor_reaction { -v.j_m * (v.omega_r(&f.component_mul(&left)) - omega_before) / ts } else { 0.0 };
+        let w = self.alloc.wrench(&f);
+        let u = Vector4::new(w[1], w[2], w[3], w[0]);
+        let xi = known_accelerations(v, &inp.euler_rates, v.omega_r(&f));
+        let mut delta = fdi::known_term(v, &xi, &inp.euler, inp.vel[2], w[0]);
+        delta[2] += reaction / v.iz;
+        self.step_est.predict(&self.obs_gains, &f, &u, &delta, ts);
+        let (fd, wd) = (self.f_prod_doubt, self.alloc.wrench(&self.f_prod_doubt));
+        let u_doubt = Vector4::new(wd[1], wd[2], wd[3], wd[0]);
+        self.step_doubt.predict(&self.obs_gains, &fd, &u_doubt, &delta, ts);
+        self.step_ticks = self.step_ticks.saturating_add(1);
+        self.observer.predict(&self.obs_gains, c, &u, &delta, ts);
+    }
+}
+
+/// The spin mode entered from the four-rotor mode flies the failed rotor at this share of
+/// what its estimated effectiveness leaves (`Controller::spin_extra`).
+pub const SPIN_EXTRA_SHARE: f64 = 0.8;
+/// ... if that effectiveness is at least this, and the four-rotor mode has flown for this long
+/// [s] (the estimate has settled: eta_filter is 0.05 s).
+pub const SPIN_EXTRA_ETA_MIN: f64 = 0.1;
+pub const SPIN_EXTRA_SETTLE: f64 = 0.2;
+/// ... and only as much as the pair lacks for this thrust over m g.
+pub const SPIN_EXTRA_MARGIN: f64 = 1.3;
+
+/// Four-rotor mode: the heading is tracked again only below this yaw rate [rad/s].
+pub const YAW_RESUME_RATE: f64 = 0.5;
 
 /// Rate-gain margin of the attitude loops sampled at the master's step: K T_d at most this.
 pub const ATT_DELAY_MARGIN: f64 = 0.6;

@@ -3,8 +3,10 @@
 //! at a fixed communication step and records every output.
 //!
 //! Stepping order (the same as the Python harness, so both give the same numbers): at each
-//! communication point t, (1) the scripted inputs for t are set, (2) each FMU's connected
-//! inputs are set from the other's outputs at t, (3) both FMUs step from t to t + h (Jacobi).
+//! communication point t, (1) the scripted inputs for t are set, (2) the connected inputs are set
+//! in dependency order: the controller's from the plant's outputs at t, then the plant's from the
+//! controller's outputs, read after that (they depend directly on its inputs: the command
+//! answers the measurement of t), (3) both FMUs step from t to t + h.
 
 pub mod batch;
 pub mod catalog;

@@ -252,18 +252,19 @@ def thrust_margin(r) -> float:
     return float(r["f_max_x_hover"]) * (2.0 - float(r["loss"])) / (2.0 * float(r["mass_ratio"]))
 
 
-DELAY_EDGES = [0.0, 0.030, 0.060, 0.080]
+DELAY_EDGES = [0.0, 0.020, 0.040, 0.060]
 
 
 def effective_delay(r) -> float:
-    """How late a command acts: the step's delay and half a step of hold, 1.5 h, and the plant's
-    motor lag."""
-    return 1.5 * float(r["step"]) + float(r["motor_tau"])
+    """How late a command acts: half a step of hold, 0.5 h (the command answers the measurement
+    of its own communication point: the driver sets the controller's inputs before it reads its
+    outputs), and the plant's motor lag."""
+    return 0.5 * float(r["step"]) + float(r["motor_tau"])
 
 
 def _delay(r):
     a, b = band(effective_delay(r), DELAY_EDGES, 1e3)
-    return a, f"1.5 step + motor_tau {b} ms"
+    return a, f"0.5 step + motor_tau {b} ms"
 
 
 def _margin(r):

@@ -116,12 +116,13 @@ class Spec:
         return out
 
     def run(self, ctrl_fmu: Path | None = None, plant_fmu: Path | None = None, record: list[str] | None = None,
-            validate: bool = True) -> Trace:
-        """One fmpy co-simulation (the FMUs loaded for this run and freed after it)."""
+            validate: bool = True, outputs_first: bool = False) -> Trace:
+        """One fmpy co-simulation (the FMUs loaded for this run and freed after it);
+        outputs_first: see harness.CoSim."""
         ctrl = Slave(ctrl_fmu or fmu_path("quadftc"), "quadftc", validate=validate)
         plant = Slave(plant_fmu or fmu_path("quadplant"), "quadplant", validate=validate)
         try:
-            return self.run_on(CoSim(ctrl, plant, record))
+            return self.run_on(CoSim(ctrl, plant, record, outputs_first))
         finally:
             ctrl.free()
             plant.free()

@@ -143,9 +143,12 @@ class Trace:
 class CoSim:
     """The controller and the plant, connected by name."""
 
-    def __init__(self, ctrl: Slave, plant: Slave, record: list[str] | None = None):
-        """record: the output names to record (default: every output of both FMUs)."""
+    def __init__(self, ctrl: Slave, plant: Slave, record: list[str] | None = None, outputs_first: bool = False):
+        """record: the output names to record (default: every output of both FMUs).
+        outputs_first: exchange as a master that ignores the declared dependencies does (every
+        output read, then every input set): the controller's command is then its last tick's."""
         self.ctrl, self.plant = ctrl, plant
+        self.outputs_first = outputs_first
         self.p2c = [n for n in plant.outputs() if n in ctrl.vars and ctrl.vars[n].causality == "input"]
         self.c2p = [n for n in ctrl.outputs() if n in plant.vars and plant.vars[n].causality == "input"]
         self._vr = {}
@@ -168,6 +171,8 @@ class CoSim:
         self._rec_order = [n for _, _, _, names in self._rec_calls for n in names]
 
     def _exchange(self) -> None:
+        # In dependency order: the controller's outputs depend directly on its inputs, so they
+        # are read after those are set (the command answers the measurement of this point).
         for (src, dst, side) in ((self.plant, self.ctrl, "p"), (self.ctrl, self.plant, "c")):
             s_vr, d_vr = self._vr[side]
             dst.call("setReal", d_vr, src.call("getReal", s_vr))
@@ -201,9 +206,17 @@ class CoSim:
             if k == n:
                 break
             step = min(start + (k + 1) * h, stop) - t
+            # outputs_first: every connected output read before any input is set
+            read = [(dst, self._vr[sd][1], src.call("getReal", self._vr[sd][0]))
+                    for src, dst, sd in ((self.plant, self.ctrl, "p"), (self.ctrl, self.plant, "c"))] \
+                if self.outputs_first else None
             for s, name, value in script(t):
                 side[s].set(name, value)
-            self._exchange()
+            if read is None:
+                self._exchange()
+            else:
+                for dst, vr, x in read:
+                    dst.call("setReal", vr, x)
             self.ctrl.call("doStep", t, step)
             self.plant.call("doStep", t, step)
         return Trace(time, {name: data[:, i] for i, name in enumerate(self._rec_order)})

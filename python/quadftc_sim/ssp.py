@@ -57,7 +57,8 @@ def parameters(name) -> dict:
     return out
 
 
-def catalogue_run(name):
-    """The catalogue entry ssp_NAME through harness.CoSim (fmpy)."""
-    tr = Catalog.load().spec(f"ssp_{name}").run()
+def catalogue_run(name, outputs_first: bool = False):
+    """The catalogue entry ssp_NAME through harness.CoSim (fmpy); outputs_first: exchanged as
+    SSP runners and libcosim do (harness.CoSim)."""
+    tr = Catalog.load().spec(f"ssp_{name}").run(outputs_first=outputs_first)
     return tr.time, {c: tr[c] for c in COLS}

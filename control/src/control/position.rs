@@ -13,6 +13,10 @@ use serde::{Deserialize, Serialize};
 /// it (a tilt of 17 degrees): with none, a vehicle sinking after a rotor loss drifts unchecked
 /// (total loss, 50 ms motor lag, F_max 2.5 x hover: 1.15 m off, 0.77 m with 0.3).
 pub const XY_RESERVE: f64 = 0.3;
+/// At a low thrust margin the reserve's tilt would cost more than the margin (at 1.01, 17
+/// degrees sink the vehicle at 0.03 g): the reserve leaves the vertical at least this share of
+/// the margin over hover (campaign losses at margins below 1.1: 29 -> 24, docs/ftc_real_motors.md).
+pub const XY_VERTICAL_SHARE: f64 = 0.5;
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PositionGains {
@@ -42,6 +46,15 @@ pub struct Setpoints {
 impl PositionPid {
     pub fn new() -> Self {
         PositionPid { int_e: Vector3::zeros() }
+    }
+
+    /// The horizontal acceleration kept when the vertical asks for all of `acc_max`: XY_RESERVE
+    /// of it, but never more than leaves the vertical its hover need (g and the integral's
+    /// correction, e.g. for a heavier vehicle) plus XY_VERTICAL_SHARE of the margin above it.
+    pub fn reserve(&self, k: &PositionGains, g: f64, acc_max: f64) -> f64 {
+        let hover = (g + k.ki[2] * self.int_e[2]).max(0.5 * g);
+        let keep = hover + XY_VERTICAL_SHARE * (acc_max - hover).max(0.0);
+        (acc_max * acc_max - keep * keep).max(0.0).sqrt().min(XY_RESERVE * acc_max)
     }
 
     /// `integrate` false holds the integral (e.g. while on the ground before take-off).
@@ -77,7 +90,7 @@ impl PositionPid {
         // available over m), the horizontal part gets only what the vertical leaves, but never
         // less than XY_RESERVE of it. A tilt the thrust cannot pay for sinks the vehicle: at a
         // thrust margin of 1.09, any tilt beyond 24 degrees.
-        let max_h = max_h.min((acc_max * acc_max - acc[2] * acc[2]).max(0.0).sqrt().max(XY_RESERVE * acc_max));
+        let max_h = max_h.min((acc_max * acc_max - acc[2] * acc[2]).max(0.0).sqrt().max(self.reserve(k, g, acc_max)));
         if horiz > max_h {
             acc[0] *= max_h / horiz;
             acc[1] *= max_h / horiz;
@@ -144,18 +157,24 @@ mod tests {
 
     #[test]
     fn the_vertical_comes_first_when_the_thrust_is_short() {
-        // Sinking 1 m/s, 1 m off in x, with thrust for 1.1 g: the vertical keeps its demand and
+        // Sinking 1 m/s, 1 m off in x, with thrust for 1.15 g: the vertical keeps its demand and
         // the horizontal gets XY_RESERVE of the available acceleration, not the 0.5 rad tilt.
         let g = 9.81;
         let z = Vector3::zeros();
         let vel = Vector3::new(0.0, 0.0, -1.0);
         let r = Vector3::new(1.0, 0.0, 0.0);
         let free = step(&mut PositionPid::new(), &z, &vel, &r, 0.0, f64::INFINITY);
-        let acc_max = 1.1 * g;
+        let acc_max = 1.15 * g;
         let s = step(&mut PositionPid::new(), &z, &vel, &r, 0.0, acc_max);
         assert_eq!(s.acc[2], free.acc[2]);
         assert!(free.acc[2] > acc_max && free.acc[0] > XY_RESERVE * acc_max);
         assert!((s.acc[0] - XY_RESERVE * acc_max).abs() < 1e-12 && s.acc[1] == 0.0, "{:?}", s.acc);
+        // At a margin of 1.02 the reserve leaves the vertical 1.01 g: a tilt of 8 degrees, not 17.
+        let acc_max = 1.02 * g;
+        let s = step(&mut PositionPid::new(), &z, &vel, &r, 0.0, acc_max);
+        let keep = g + XY_VERTICAL_SHARE * 0.02 * g;
+        assert!((s.acc[0] - (acc_max * acc_max - keep * keep).sqrt()).abs() < 1e-9, "{:?}", s.acc);
+        assert!(s.acc[0] < 0.15 * g && s.acc[2] == free.acc[2]);
         // With thrust to spare the limit changes nothing.
         let s = step(&mut PositionPid::new(), &z, &vel, &r, 0.0, 3.0 * g);
         assert_eq!(s.acc, free.acc);

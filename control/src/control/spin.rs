@@ -93,6 +93,13 @@ pub struct Schedule {
     pub geometry: Geometry,
     /// row i: the gain at the i-th yaw rate of the grid
     pub gains: SMatrix<f64, N_GRID, NZ>,
+    /// The delayed design's counterpart for a command that answers its own measurement (a
+    /// master that reads the outputs after setting the inputs, direct feedthrough): the loop
+    /// sampled at the communication step without the step's delay, the 6-state design at h (its
+    /// seventh column zero). Zero where the design is not delayed.
+    pub answered: SMatrix<f64, N_GRID, NZ>,
+    /// whether the design is the delayed one (and `answered` is filled)
+    pub delayed: bool,
 }
 
 /// The linearised model (continuous) at yaw rate r.
@@ -200,6 +207,7 @@ impl Schedule {
         let mut q7 = M7::zeros();
         q7.fixed_view_mut::<4, 4>(0, 0).copy_from(&q);
         let mut gains = SMatrix::<f64, N_GRID, NZ>::zeros();
+        let mut answered = SMatrix::<f64, N_GRID, NZ>::zeros();
         for i in 0..N_GRID {
             let r = -R_MAX + 2.0 * R_MAX * i as f64 / (N_GRID - 1) as f64;
             let r = if r.abs() < r_min {
@@ -221,6 +229,8 @@ impl Schedule {
                 let mut bz = SVector::<f64, NZ>::zeros();
                 bz[NS] = 1.0;
                 gains.set_row(i, &dlqr(&az, &bz, &q7, w.r_torque).ok_or_else(fail)?);
+                let k = dlqr(&ad, &bd, &q6, w.r_torque).ok_or_else(fail)?;
+                answered.fixed_view_mut::<1, NS>(i, 0).copy_from(&k);
             } else if motor_tau > 0.0 {
                 let (a, b) = model_lag(v, &geometry, r, lag);
                 let (ad, bd) = discretise6(&a, &b, ts);
@@ -233,15 +243,17 @@ impl Schedule {
                 gains.fixed_view_mut::<1, 4>(i, 0).copy_from(&k);
             }
         }
-        Ok(Schedule { geometry, gains })
+        Ok(Schedule { geometry, gains, answered, delayed })
     }
 
-    /// The gain at yaw rate r (linear interpolation, clamped to the grid).
-    pub fn gain(&self, r: f64) -> KS {
+    /// The gain at yaw rate r (linear interpolation, clamped to the grid); `answered`: of the
+    /// design for a command that answers its own measurement (where the design is delayed).
+    pub fn gain(&self, r: f64, answered: bool) -> KS {
+        let table = if answered && self.delayed { &self.answered } else { &self.gains };
         let x = ((r.clamp(-R_MAX, R_MAX) + R_MAX) / (2.0 * R_MAX)) * (N_GRID - 1) as f64;
         let i = (x.floor() as usize).min(N_GRID - 2);
         let f = x - i as f64;
-        self.gains.row(i) * (1.0 - f) + self.gains.row(i + 1) * f
+        table.row(i) * (1.0 - f) + table.row(i + 1) * f
     }
 }
 
@@ -256,11 +268,12 @@ pub fn control(
     rot: &nalgebra::Matrix3<f64>,
     w: &Vector3<f64>,
     motor: &[f64; 3],
+    answered: bool,
 ) -> (f64, f64) {
     let n_world = acc.normalize();
     let n = rot.transpose() * n_world;
     let x = SVector::<f64, NZ>::from_column_slice(&[w[0], w[1], n[0], n[1], motor[0], motor[1], motor[2]]);
-    let tau = -(s.gain(w[2]) * x)[0];
+    let tau = -(s.gain(w[2], answered) * x)[0];
     // Thrust: the desired force projected on the thrust axis.
     let u_t = v.m * acc.dot(&rot.column(2));
     (tau, u_t.max(0.0))
@@ -279,7 +292,7 @@ mod tests {
             for r in [-30.0, -12.7, -2.0, 2.0, 12.7, 30.0] {
                 let (a, b) = model(&v, &s.geometry, r);
                 let (ad, bd) = discretise(&a, &b, 1e-3);
-                let k = s.gain(r);
+                let k = s.gain(r, false);
                 assert!(k[4] == 0.0 && k[5] == 0.0 && k[6] == 0.0);
                 let cl = ad - bd * k.fixed_view::<1, 4>(0, 0);
                 let rho = cl.complex_eigenvalues().iter().map(|e| e.norm()).fold(0.0, f64::max);
@@ -297,7 +310,7 @@ mod tests {
         for (tau, comm) in [(0.05, 0.0), (0.05, 0.02), (0.0, 0.02)] {
             let s = Schedule::new(&v, 1, &w, 1e-3, tau, comm, 5.0).unwrap();
             for r in [-30.0, -5.0, 5.0, 12.7, 30.0] {
-                let k = s.gain(r);
+                let k = s.gain(r, false);
                 let lag = if comm > 0.0 { f64::max(tau, 0.05 * comm) } else { tau };
                 let (a, b) = model_lag(&v, &s.geometry, r, lag);
                 let rho = if comm > 0.0 {

@@ -94,6 +94,13 @@ impl Observer {
     /// (after allocation and clamping), `delta` the known nonlinear accelerations of the rate
     /// rows (gyroscopic terms, drag, and gravity with the thrust tilt for z).
     pub fn step(&mut self, gains: &ObserverGains, y: &V8, u: &Vector4<f64>, delta: &Vector4<f64>, t: f64) {
+        let c = self.correct(gains, y, t);
+        self.predict(gains, &c, u, delta, t);
+    }
+
+    /// The first half of `step`: the fault estimate and the adaptive gains from the measurement
+    /// `y` (they do not need the input); returns what `predict` needs of the state before.
+    pub fn correct(&mut self, gains: &ObserverGains, y: &V8, t: f64) -> Correction {
         let e = self.x_hat - y;
         let m2e = gains.m2 * e;
         let n = m2e.norm();
@@ -101,18 +108,32 @@ impl Observer {
         let v = if n > 1e-12 { -m2e * (self.s / n) } else { Vector4::zeros() };
         let ye = gains.y * e;
         let corr = gains.k_bar * e + ye * (self.k_hat / 2.0);
-        let mut dx = V8::zeros();
-        for i in 0..4 {
-            dx[i] = self.x_hat[i + 4] - corr[i];
-            dx[i + 4] = gains.g[i] * (u[i] + v[i] + self.f_hat[i]) + delta[i] - corr[i + 4];
-        }
+        let vf = Vector4::from_fn(|i, _| v[i] + self.f_hat[i]);
         // Eq. (19): f_hat' = -Lambda M1 e_y.
         let df = -(gains.m1 * e) * gains.lambda;
-        self.x_hat += dx * t;
         self.f_hat += df * t;
         self.s = (self.s + t * gains.alpha * n).min(gains.s_max);
         self.k_hat = (self.k_hat + t * gains.l_k * ye.norm_squared()).min(gains.k_max);
+        Correction { vf, corr }
     }
+
+    /// The second half: the state over the next `t` with the wrench `u` the rotors give over it.
+    pub fn predict(&mut self, gains: &ObserverGains, c: &Correction, u: &Vector4<f64>, delta: &Vector4<f64>, t: f64) {
+        let mut dx = V8::zeros();
+        for i in 0..4 {
+            dx[i] = self.x_hat[i + 4] - c.corr[i];
+            dx[i + 4] = gains.g[i] * (u[i] + c.vf[i]) + delta[i] - c.corr[i + 4];
+        }
+        self.x_hat += dx * t;
+    }
+}
+
+/// What Observer::predict needs of the state Observer::correct started from: the sliding term
+/// plus the fault estimate, and the correction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Correction {
+    pub vf: Vector4<f64>,
+    pub corr: V8,
 }
 
 /// The known part delta(x, u) of the observer model (eq. 4): the angular rows are the

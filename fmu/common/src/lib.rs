@@ -167,6 +167,45 @@ pub const fn knowns<const K: usize>(t: &[Variable]) -> [u32; K] {
     out
 }
 
+/// How many inputs a variable table has.
+pub const fn count_inputs(t: &[Variable]) -> usize {
+    let (mut n, mut k) = (0, 0);
+    while k < t.len() {
+        if matches!(t[k].causality, fmi2_cs::Causality::Input) {
+            n += 1;
+        }
+        k += 1;
+    }
+    n
+}
+
+/// The value references of its inputs.
+pub const fn inputs_of<const K: usize>(t: &[Variable]) -> [u32; K] {
+    let mut out = [0; K];
+    let (mut n, mut k) = (0, 0);
+    while k < t.len() {
+        if matches!(t[k].causality, fmi2_cs::Causality::Input) {
+            out[n] = t[k].vr;
+            n += 1;
+        }
+        k += 1;
+    }
+    out
+}
+
+/// Declares that every output depends directly on `deps` between steps (direct feedthrough:
+/// an output read after inputs are set answers them, `Model::answer`).
+pub const fn outputs_depend_on<const N: usize>(mut t: [Variable; N], deps: &'static [u32]) -> [Variable; N] {
+    let mut k = 0;
+    while k < N {
+        if matches!(t[k].causality, fmi2_cs::Causality::Output) {
+            t[k] = t[k].depends_on(deps);
+        }
+        k += 1;
+    }
+    t
+}
+
 /// Declares that every output's initial value depends on `deps` (an explicit form of "on
 /// everything", for a model whose initial outputs come from a full control tick).
 pub const fn initial_outputs_depend_on<const N: usize>(mut t: [Variable; N], deps: &'static [u32]) -> [Variable; N] {

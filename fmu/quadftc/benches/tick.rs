@@ -7,7 +7,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use fmi2_cs::{Model, Store};
 use nalgebra::Vector4;
 use quad_control::supervisor::FtcMode;
-use quad_control::{Controller, Gains, Inputs};
+use quad_control::{Controller, Gains, Inputs, Sample};
 use quad_plant::sim::{Sim, SimConfig};
 use quad_plant::ModelKind;
 use quadftc::{config, gains, inputs, QuadFtc, V};
@@ -24,7 +24,8 @@ fn controller(ftc_mode: i32, failed: Option<usize>) -> (Controller, Gains, Input
     if let Some(j) = failed {
         c.supervisor.on_flag(j, FtcMode::from_int(ftc_mode), 0.0);
     }
-    c.advance(&g, &inp, 0.1, |_, _| {}).unwrap();
+    let held = c.out.f_cmd;
+    c.advance(&g, &inp, 0.1, &held, |_, _| {}).unwrap();
     (c, g, inp)
 }
 
@@ -34,7 +35,7 @@ fn bench_tick(cr: &mut Criterion) {
         [("healthy", 2, None), ("mode0_reported", 0, Some(1)), ("mode1_eq56", 1, Some(1)), ("mode2_spin", 2, Some(1))]
     {
         let (mut c, gains, inp) = controller(mode, failed);
-        g.bench_function(name, |b| b.iter(|| black_box(c.tick(black_box(&gains), black_box(&inp), 0.0))));
+        g.bench_function(name, |b| b.iter(|| black_box(c.tick(black_box(&gains), black_box(&inp), Sample::Held))));
     }
     g.finish();
 }

@@ -151,8 +151,11 @@ fn run(c: &Case, tweak: &dyn Fn(&mut Store), verbose: bool) -> M {
         if t >= c.t_fault - 1e-9 {
             loss[c.rotor - 1] = c.loss;
         }
+        // The command answers the measurement of this point (a master in dependency order).
+        let inp = inputs(&meas, t);
+        ctrl.answer(&g, &inp);
         let cmd = ctrl.out.f_cmd;
-        ctrl.advance(&g, &inputs(&meas, t), h, |_, _| {}).unwrap();
+        ctrl.advance(&g, &inp, h, &cmd, |_, _| {}).unwrap();
         sim.advance(&cmd, &loss, &Vector4::zeros(), h, |_| {}).unwrap();
         meas = sim.measure();
         let tt = t + h;

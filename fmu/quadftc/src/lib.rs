@@ -7,13 +7,16 @@
 #![forbid(unsafe_code)]
 
 use fmi2_cs::{Category, Log, Model, ModelError, ModelInfo, Start, Store, Type, Variable};
-use nalgebra::Vector3;
+use nalgebra::{Vector3, Vector4};
 use quad_control::control::spin::SpinWeights;
 use quad_control::control::{AsmcGains, PositionGains};
 use quad_control::fdi::IndicatorRule;
 use quad_control::supervisor::FtcMode;
 use quad_control::{Config, Controller, Event, Gains, Inputs, PartialRule};
-use quad_fmu_common::{count_knowns, initial_outputs_depend_on, knowns, read_vehicle, variable_table, with_vehicle};
+use quad_fmu_common::{
+    count_inputs, count_knowns, initial_outputs_depend_on, inputs_of, knowns, outputs_depend_on, read_vehicle,
+    variable_table, with_vehicle,
+};
 use serde::{Deserialize, Serialize};
 
 #[cfg(test)]
@@ -483,12 +486,15 @@ variable_table! { V, OWN;
 
 static TABLE: [Variable; V::COUNT + 15] = with_vehicle(OWN);
 /// The knowns of Initialization Mode: the initial outputs are those of tick 0, a full pass of
-/// the control law, which reads every input and parameter. Outputs at communication points
-/// depend on no input (dependencies=""): they change only in fmi2DoStep.
+/// the control law, which reads every input and parameter.
 static KNOWNS: [u32; count_knowns(&TABLE)] = knowns(&TABLE);
+/// Between steps every output depends on every input (direct feedthrough): read after the
+/// inputs of a communication point are set, the outputs are those of that point's tick, whose
+/// command answers its own measurement (`Model::answer`); read before, those of the last tick.
+static INPUTS: [u32; count_inputs(&TABLE)] = inputs_of(&TABLE);
 
 /// The table: the controller's own variables, then the vehicle (value references from V::COUNT).
-pub static VARIABLES: [Variable; V::COUNT + 15] = initial_outputs_depend_on(TABLE, &KNOWNS);
+pub static VARIABLES: [Variable; V::COUNT + 15] = outputs_depend_on(initial_outputs_depend_on(TABLE, &KNOWNS), &INPUTS);
 const VEHICLE: u32 = V::COUNT as u32;
 
 static INFO: ModelInfo = ModelInfo {
@@ -620,6 +626,11 @@ pub struct QuadFtc {
     pub ctrl: Option<Controller>,
     /// the start time (for the log only: the control law counts time from the start)
     t0: f64,
+    /// Direct feedthrough: the controller before this communication point's tick (its spin
+    /// tables left out), and the inputs that tick answered. Inputs set again before the step
+    /// run the tick again from here, so the outputs always answer the inputs last set.
+    before: Option<Controller>,
+    answered_with: Inputs,
 }
 
 fn write_outputs(io: &mut Store, c: &Controller) {
@@ -726,7 +737,7 @@ impl Model for QuadFtc {
         &VARIABLES
     }
     fn new() -> Self {
-        QuadFtc { ctrl: None, t0: 0.0 }
+        QuadFtc { ctrl: None, t0: 0.0, before: None, answered_with: Inputs::default() }
     }
 
     fn initialize(&mut self, io: &mut Store, t: f64, log: &mut Log) -> Result<(), ModelError> {
@@ -755,10 +766,12 @@ impl Model for QuadFtc {
     fn do_step(&mut self, io: &mut Store, _t: f64, h: f64, log: &mut Log) -> Result<(), ModelError> {
         let inp = inputs(io);
         check_inputs(&inp)?;
+        // The command the plant holds over this step: the last one the master could read.
+        let held = Vector4::new(io.real(V::FCmd1), io.real(V::FCmd2), io.real(V::FCmd3), io.real(V::FCmd4));
         let c = self.ctrl.as_mut().ok_or("the controller was not initialized")?;
         let g = gains(io, &c.cfg);
         let (t0, ts) = (self.t0, c.cfg.ts);
-        c.advance(&g, &inp, h, |k, ev| log_event(log, ev, t0 + k as f64 * ts))?;
+        c.advance(&g, &inp, h, &held, |k, ev| log_event(log, ev, t0 + k as f64 * ts))?;
         if !finite(c) {
             return Err(format!("the control law produced a non-finite command at t = {}", t0 + c.elapsed).into());
         }
@@ -766,13 +779,58 @@ impl Model for QuadFtc {
         Ok(())
     }
 
+    /// Direct feedthrough: the tick of this communication point with the inputs just set; its
+    /// command is what the master reads, and the plant then holds it over the step. Inputs
+    /// changed again (a master iterating) run it again from the state before it.
+    fn answer(&mut self, io: &mut Store, _t: f64, log: &mut Log) -> Result<(), ModelError> {
+        let inp = inputs(io);
+        check_inputs(&inp)?;
+        let c = self.ctrl.as_mut().ok_or("the controller was not initialized")?;
+        if c.answered {
+            match &self.before {
+                Some(b) if inp != self.answered_with => {
+                    // The tables are kept: a clone of the snapshot (whose tables are empty) does
+                    // not allocate.
+                    let spin = std::mem::take(&mut c.spin);
+                    *c = b.clone();
+                    c.spin = spin;
+                }
+                // the same inputs, or a point the FMU did not answer (tick 0, a restored state)
+                _ => return Ok(()),
+            }
+        } else {
+            let spin = std::mem::take(&mut c.spin);
+            self.before = Some(c.clone());
+            c.spin = spin;
+        }
+        let g = gains(io, &c.cfg);
+        if let Some((k, ev)) = c.answer(&g, &inp) {
+            log_event(log, ev, self.t0 + k as f64 * c.cfg.ts);
+            if !finite(c) {
+                return Err(
+                    format!("the control law produced a non-finite command at t = {}", self.t0 + c.elapsed).into()
+                );
+            }
+            write_outputs(io, c);
+        }
+        self.answered_with = inp;
+        Ok(())
+    }
+
     fn validate(&self) -> Result<(), ModelError> {
         if !self.t0.is_finite() {
             return Err(format!("the start time {} is not finite", self.t0).into());
         }
-        match &self.ctrl {
-            Some(c) => c.check().map_err(ModelError::from),
-            None => Ok(()),
+        match (&self.ctrl, &self.before) {
+            (Some(c), Some(b)) => {
+                c.check()?;
+                // the snapshot with the tables it was taken without
+                let b = Controller { spin: c.spin.clone(), ..b.clone() };
+                b.check().map_err(|e| ModelError::from(format!("the state before the answered tick: {e}")))
+            }
+            (Some(c), None) => c.check().map_err(ModelError::from),
+            (None, Some(_)) => Err("a state before an answered tick, but no controller".into()),
+            (None, None) => Ok(()),
         }
     }
 }

@@ -80,9 +80,20 @@ fn a_forged_state_is_refused_or_steps_normally_never_hangs() {
 
 #[test]
 fn declared_dependencies_hold() {
-    // Outputs at communication points depend on no input; initial unknowns on every known.
+    // Every output depends on every input between steps (direct feedthrough, Model::answer);
+    // initial unknowns on every known. The checker has nothing left to perturb: the behaviour is
+    // tested in tests/feedthrough.rs.
     let r = fmi2_cs::check::dependencies::<QuadFtc>().unwrap();
-    assert!(r.output_pairs >= 700 && r.skipped.is_empty(), "{r:?}");
+    assert!(r.output_pairs == 0 && r.skipped.is_empty(), "{r:?}");
     let md = fmi2_cs::xml::model_description::<QuadFtc>();
-    assert!(md.contains("<InitialUnknowns>") && md.contains("dependencies=\"\""), "ModelStructure declares them");
+    assert!(md.contains("<InitialUnknowns>") && !md.contains("dependencies=\"\""), "ModelStructure declares them");
+    let inputs: Vec<String> = VARIABLES
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == fmi2_cs::Causality::Input)
+        .map(|(k, _)| (k + 1).to_string())
+        .collect();
+    let all = format!("dependencies=\"{}\"", inputs.join(" "));
+    let outputs = VARIABLES.iter().filter(|v| v.causality == fmi2_cs::Causality::Output).count();
+    assert_eq!(md.matches(all.as_str()).count(), outputs, "each output lists every input");
 }

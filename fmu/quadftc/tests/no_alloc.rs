@@ -65,6 +65,24 @@ fn no_allocation_in_the_step_path_in_every_ftc_mode() {
 }
 
 #[test]
+fn no_allocation_when_a_master_iterates_on_the_inputs() {
+    // Each point's tick runs twice: for a measurement 5 cm off, then again from the state
+    // before it for the plant's (direct feedthrough), through the loss of rotor 2.
+    let mut l = Loop::new(true, plant(0.0, 1), |ctrl| ctrl_real(ctrl, "z_ref", 1.0));
+    let before = allocations();
+    for k in 0..5_000 {
+        if k == 3000 {
+            l.loss[1] = 1.0;
+        }
+        l.step_iterating(k as f64 * 1e-3, 1e-3, 0.05);
+    }
+    let n = allocations() - before;
+    assert_eq!(l.ctrl_integer("failed_rotor"), 2);
+    assert!((l.plant.measure().pos[2] - 1.0).abs() < 0.05);
+    assert_eq!(n, 0, "{n} heap allocations in 5,000 iterated steps");
+}
+
+#[test]
 fn no_allocation_with_real_motors_partial_losses_and_long_steps() {
     // the lag-augmented spin mode, the four-rotor mode, the delayed design at 5 ms steps
     closed_loop_with(2, false, 0.02, 1.0, 1e-3);

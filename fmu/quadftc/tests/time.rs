@@ -31,7 +31,11 @@ fn fly(t0: f64) -> Vec<[f64; 4]> {
 #[test]
 fn the_closed_loop_is_the_same_bit_for_bit_for_any_start_time() {
     let reference = fly(0.0);
-    assert!(reference[2990].iter().all(|f| *f > 1.0), "hovering on four rotors before the fault");
+    assert!(
+        reference[2990].iter().all(|f| *f > 1.0),
+        "hovering on four rotors before the fault: {:?}",
+        reference[2990]
+    );
     assert_eq!(reference[4999][1], 0.0, "rotor 2 is switched off after the fault");
     for t0 in [1e6, 1.7e9, -1e3, 123.456] {
         assert!(fly(t0) == reference, "start time {t0} changes the flight");

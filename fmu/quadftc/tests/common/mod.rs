@@ -117,25 +117,60 @@ impl Loop {
         l
     }
 
-    fn plant_to_ctrl(&mut self) {
+    /// Sets the controller's measurement inputs from the plant.
+    pub fn plant_to_ctrl(&mut self) {
         let m = self.plant.measure();
         let groups = [m.euler, m.euler_rates, m.pos, m.vel, m.body_rates];
         for (k, g) in groups.iter().enumerate() {
             self.states[3 * k..3 * k + 3].copy_from_slice(g.as_slice());
         }
-        assert_eq!(unsafe { api::set_real::<QuadFtc>(self.ctrl, self.c_in.as_ptr(), 15, self.states.as_ptr()) }, OK);
+        let s = self.states;
+        self.set_states(&s);
     }
 
-    /// One communication step of both from t (Jacobi: both use the outputs at t).
-    pub fn step(&mut self, t: f64, h: f64) {
+    /// Sets the controller's measurement inputs (in the order of STATES; z is index 8).
+    pub fn set_states(&mut self, s: &[f64; 15]) {
+        assert_eq!(unsafe { api::set_real::<QuadFtc>(self.ctrl, self.c_in.as_ptr(), 15, s.as_ptr()) }, OK);
+    }
+
+    /// One communication step of both from t, in dependency order: the plant's outputs at t
+    /// set, the controller's read (they answer them: direct feedthrough), both step.
+    /// Returns the command the plant held.
+    pub fn step(&mut self, t: f64, h: f64) -> [f64; 4] {
         self.plant_to_ctrl();
-        let mut f = [0.0; 4];
-        unsafe {
-            assert_eq!(api::get_real::<QuadFtc>(self.ctrl, self.c_out.as_ptr(), 4, f.as_mut_ptr()), OK);
-            assert_eq!(api::do_step::<QuadFtc>(self.ctrl, t, h, 1), OK);
-        }
+        self.step_with_read(t, h)
+    }
+
+    /// The same, from a master that reads the controller before it sets its inputs: the
+    /// command the plant holds is that of the last tick.
+    pub fn step_reading_first(&mut self, t: f64, h: f64) -> [f64; 4] {
+        let f = self.f_cmd();
+        self.plant_to_ctrl();
+        self.step_plant(t, h, f)
+    }
+
+    /// The same, from a master that iterates: a measurement `off` in z set and read first,
+    /// then the plant's and read again.
+    pub fn step_iterating(&mut self, t: f64, h: f64, off: f64) -> [f64; 4] {
+        self.plant_to_ctrl();
+        let mut s = self.states;
+        s[8] += off;
+        self.set_states(&s);
+        let _ = self.f_cmd();
+        self.plant_to_ctrl();
+        self.step_with_read(t, h)
+    }
+
+    fn step_with_read(&mut self, t: f64, h: f64) -> [f64; 4] {
+        let f = self.f_cmd();
+        self.step_plant(t, h, f)
+    }
+
+    fn step_plant(&mut self, t: f64, h: f64, f: [f64; 4]) -> [f64; 4] {
+        assert_eq!(unsafe { api::do_step::<QuadFtc>(self.ctrl, t, h, 1) }, OK);
         let zero = Vector4::zeros();
         self.plant.advance(&Vector4::from(f), &self.loss, &zero, h, |_| {}).unwrap();
+        f
     }
 
     /// The controller's rotor commands now.
