@@ -18,7 +18,12 @@ fn fmu_dir() -> PathBuf {
 /// fmi2DoStep through the C ABI as a master calls it: set every input, step, get every output.
 fn bench_abi(cr: &mut Criterion) {
     let mut g = cr.benchmark_group("fmi2DoStep_abi");
-    for id in ["fmi2testmodel", "quadftc", "quadplant"] {
+    // quadftc_answered: the outputs read after the inputs are set, before the step (a master in
+    // dependency order: the controller answers them, direct feedthrough); the others read them
+    // after the step.
+    for name in ["fmi2testmodel", "quadftc", "quadftc_answered", "quadplant"] {
+        let answered = name == "quadftc_answered";
+        let id = if answered { "quadftc" } else { name };
         let mut s = Slave::load(&fmu_dir().join(format!("{id}.fmu")), id).expect("run `cargo xtask fmu` first");
         // As masters usually run: debug logging off (errors are still logged).
         s.set_debug_logging(false).unwrap();
@@ -49,12 +54,17 @@ fn bench_abi(cr: &mut Criterion) {
         }
         let mut out = vec![0.0; outs.len()];
         let mut t = 0.0;
-        g.bench_function(id, |b| {
+        g.bench_function(name, |b| {
             b.iter(|| {
                 s.set_reals(&real_inputs, &vals).unwrap();
+                if answered {
+                    s.get_reals(&outs, &mut out).unwrap();
+                }
                 s.do_step(t, 1e-3).unwrap();
                 t += 1e-3;
-                s.get_reals(&outs, &mut out).unwrap();
+                if !answered {
+                    s.get_reals(&outs, &mut out).unwrap();
+                }
                 black_box(out[0])
             })
         });
