@@ -830,16 +830,9 @@ impl Controller {
             self.pid.step(&g.pos, &inp.pos, &inp.vel, &r, &dr, &ddr, e[2], v.m, v.g, &v.k_tr, ts, airborne, acc_max);
         self.filt[0].step(sp.phi_d, g.filter_wn, ts);
         self.filt[1].step(sp.theta_d, g.filter_wn, ts);
-        // Four-rotor mode: the heading reference is the nearest equivalent of psi_ref (turns
-        // given up are never unwound), or, while the rotors cannot give the yaw torque asked
-        // for or the vehicle still turns faster than YAW_RESUME_RATE, the heading itself: the
-        // yaw loop then only damps the turn (a reference pulling it round would flip its demand
-        // each half turn, and past half a turn pull it on: a 0.59 loss at 2.2 x hover spun up
-        // from 2 to 7 rad/s that way and was lost).
-        let psi_ref = match (partial, self.yaw_given_up || de[2].abs() > YAW_RESUME_RATE) {
-            (Some(_), true) => e[2],
-            (Some(_), false) => e[2] + wrap_pi(inp.psi_ref - e[2]),
-            (None, _) => inp.psi_ref,
+        let psi_ref = match partial {
+            Some(_) => four_rotor_heading(inp.psi_ref, e[2], de[2], self.yaw_given_up),
+            None => inp.psi_ref,
         };
         self.filt[2].step(psi_ref, g.filter_wn, ts);
 
@@ -1046,6 +1039,20 @@ pub const SPIN_EXTRA_MARGIN: f64 = 1.3;
 /// Four-rotor mode: the heading is tracked again only below this yaw rate [rad/s].
 pub const YAW_RESUME_RATE: f64 = 0.5;
 
+/// The four-rotor mode's heading reference: the nearest equivalent of `psi_ref` (turns given up
+/// are never unwound), or, while the rotors cannot give the yaw torque asked for (`given_up`) or
+/// the vehicle still turns faster than YAW_RESUME_RATE, the heading itself: the yaw loop then
+/// only damps the turn (a reference pulling it round would flip its demand each half turn, and
+/// past half a turn pull it on: a 0.59 loss at 2.2 x hover spun up from 2 to 7 rad/s that way
+/// and was lost).
+pub fn four_rotor_heading(psi_ref: f64, heading: f64, yaw_rate: f64, given_up: bool) -> f64 {
+    if given_up || yaw_rate.abs() > YAW_RESUME_RATE {
+        heading
+    } else {
+        heading + wrap_pi(psi_ref - heading)
+    }
+}
+
 /// Rate-gain margin of the attitude loops sampled at the master's step: K T_d at most this.
 pub const ATT_DELAY_MARGIN: f64 = 0.6;
 /// Yaw at the master's step: K T_r at most this (delayed_gains).
@@ -1107,4 +1114,22 @@ pub fn observer_y(inp: &Inputs) -> V8 {
         inp.euler_rates[2],
         inp.vel[2],
     ])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_four_rotor_heading_is_tracked_again_only_when_the_turn_has_slowed() {
+        // Heading 3 rad (and 3 + 2 pi), psi_ref 0: the nearest equivalent is behind (0, 2 pi);
+        // turning fast or with yaw given up, the heading itself.
+        assert_eq!(four_rotor_heading(0.0, 3.0, 0.3, false), 0.0);
+        assert!((four_rotor_heading(0.0, 3.0 + 2.0 * PI, -0.3, false) - 2.0 * PI).abs() < 1e-12);
+        // Just past half a turn the nearest equivalent is ahead (2 pi): only a slow turn goes there.
+        assert!((four_rotor_heading(0.0, 3.3, 0.2, false) - 2.0 * PI).abs() < 1e-12);
+        assert_eq!(four_rotor_heading(0.0, 3.3, 1.0, false), 3.3);
+        assert_eq!(four_rotor_heading(0.0, 3.3, -1.0, false), 3.3);
+        assert_eq!(four_rotor_heading(0.0, 3.3, 0.0, true), 3.3);
+    }
 }

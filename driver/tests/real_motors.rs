@@ -137,3 +137,31 @@ fn twenty_ms_communication_steps_fly_both_scenarios() {
         }
     }
 }
+
+#[test]
+fn a_spin_mode_after_the_four_rotor_mode_keeps_what_the_failed_rotor_still_gives() {
+    // A loss of 0.77 at F_max 2.26 x hover on a plant 8 % heavier, a 29 ms lag told, 10 ms
+    // steps (case 2454 of the seed-1 campaign, without its noise): yaw cannot be held on four
+    // rotors, the vehicle spins up and the spin mode takes over; with the failed rotor off the
+    // pair would lift 1.04 x the weight. The failed rotor and its opposite keep giving the same
+    // thrust (Controller::spin_extra).
+    let mut e =
+        Experiment::new("spin_extra", Setting::Physical, Kind::Scenario1 { rotor: 3, t_fault: 14.0, loss: 0.77 });
+    e.f_max = 3.5955;
+    e.step = 0.01;
+    for (side, name, x) in [
+        (Side::Plant, "m", 0.7035),
+        (Side::Plant, "motor_tau", 0.0288),
+        (Side::Controller, "motor_tau", 0.0288),
+        (Side::Controller, "comm_step", 0.01),
+    ] {
+        e.extra.push((side, name, Value::Real(x)));
+    }
+    let (tr, m) = run(&e);
+    let (err, spin) = after_fault(&e, &tr);
+    let (state, f3, f1) = (tr.col("ftc_state"), tr.col("F_cmd_3"), tr.col("F_cmd_1"));
+    let kept = (0..tr.time.len()).filter(|&k| state[k] == 2.0).all(|k| f3[k] > 0.0 && f1[k] > 0.0);
+    assert!(spin && kept, "the spin mode ran ({spin}) with rotors 3 and 1 on ({kept})");
+    assert!(!m.lost && err < 0.3, "{err} m off the altitude reference");
+    in_limits(&e, &m);
+}
