@@ -361,8 +361,6 @@ pub struct Controller {
     pub spin_extra: f64,
     /// the tick of the current communication point has run (`answer`, or tick 0)
     pub answered: bool,
-    /// the command the plant holds over the current step, as `advance` was told it
-    pub held_next: Vector4<f64>,
     /// emergency landing: altitude and time where the descent started
     pub landing: Option<(f64, f64)>,
     pub out: Outputs,
@@ -410,7 +408,6 @@ impl Controller {
             spin,
             spin_extra: 0.0,
             answered: false,
-            held_next: if p.thrust_limits { hover.map(|f| f.min(p.f_max)) } else { hover },
             landing: None,
             out: Outputs::default(),
             lags: LagFactors::new(&cfg),
@@ -493,10 +490,11 @@ impl Controller {
     /// tick at the start with the new measurement (unless `answer` ran it), then a tick at every
     /// k Ts (since the start) strictly within the step; the one at its end is the next point's.
     /// Refuses, before any work, a step that would need more than `max_step_ticks` ticks.
+    /// `gains` is called only if a tick runs (an answered 1 ms step runs none).
     /// `on_event(k, event)` reports what tick k detected.
     pub fn advance(
         &mut self,
-        g: &Gains,
+        gains: impl FnOnce() -> Gains,
         inp: &Inputs,
         h: f64,
         held: &Vector4<f64>,
@@ -515,17 +513,19 @@ impl Controller {
                 self.cfg.max_step_ticks
             ));
         }
-        // A measurement not answered: its tick runs now, but the plant already holds the
-        // command read before it.
-        self.held_next = *held;
-        if let Some((k, ev)) = self.sample(g, inp, Sample::Late) {
-            on_event(k, ev);
-        }
         self.applied = *held;
-        while self.ticks < last {
-            self.ticks += 1;
-            let ev = self.tick(g, inp, Sample::Held);
-            on_event(self.ticks, ev);
+        if !self.answered || self.ticks < last {
+            let g = &gains();
+            // A measurement not answered: its tick runs now, but the plant already holds the
+            // command read before it.
+            if let Some((k, ev)) = self.sample(g, inp, Sample::Late) {
+                on_event(k, ev);
+            }
+            while self.ticks < last {
+                self.ticks += 1;
+                let ev = self.tick(g, inp, Sample::Held);
+                on_event(self.ticks, ev);
+            }
         }
         self.elapsed = end;
         self.answered = false;
@@ -557,8 +557,7 @@ impl Controller {
             return Err("an output or the previous command is not finite".into());
         }
         // The real-motor states: finite, the effectiveness in [0, 1].
-        let motor =
-            [self.applied, self.held_next, self.f_prod, self.f_prod_sample, self.f_eq, self.f_prod_doubt, o.loe];
+        let motor = [self.applied, self.f_prod, self.f_prod_sample, self.f_eq, self.f_prod_doubt, o.loe];
         let finite_motor = motor.iter().flat_map(|x| x.iter()).all(|x| x.is_finite())
             && self.step_est.is_finite()
             && self.step_doubt.is_finite();
@@ -792,7 +791,6 @@ impl Controller {
                 // axis), a share of the estimate kept for its error; none after a total loss.
                 // The estimate counts only once it has settled (a 0.93 loss escalated at once
                 // read 0.84: the failed rotor then gave half what its opposite matched).
-                self.eta = self.eta.clamp(0.0, 1.0);
                 let settled = t - self.supervisor.t_switch >= SPIN_EXTRA_SETTLE;
                 self.spin_extra =
                     if total || !settled || p.ftc != FtcMode::Spin || !p.thrust_limits || self.eta < SPIN_EXTRA_ETA_MIN
@@ -844,17 +842,17 @@ impl Controller {
             let geo = &s.geometry;
             let rot = rotation_zyx(&e);
             // Motor states of the augmented design: the produced torques of the healthy-rotor
-            // model (the failed rotor gives nothing), at the measurement for the delayed design,
-            // and the torque command the plant holds (zero gains where a design has no such state).
-            // (the failed rotor gives what is left of it: nothing after a total loss)
+            // model (the failed rotor at what is left of it: nothing after a total loss), at the
+            // measurement for the delayed design, and the torque command the plant holds (zero
+            // gains where a design has no such state).
             let left_j = self.thrust_left(g)[j];
             let mut fp = if p.delayed() { self.f_prod_sample } else { f_prod };
             fp[j] *= left_j;
             let wp = self.alloc.wrench(&fp);
-            // The torque command held over the coming step: decided before this measurement
-            // (Late), the one of this step (Held), or none yet: this tick's command is it
-            // (Answered, the design without the step's delay).
-            let mut fa = if how == Sample::Late { self.held_next } else { self.applied };
+            // The torque command held over the coming step (`advance` sets it before a Late or
+            // Held tick); answered, this tick's command is it (the design without the step's
+            // delay, whose gain on it is zero).
+            let mut fa = self.applied;
             fa[j] *= left_j;
             let wa = self.alloc.wrench(&fa);
             let motor = [wp[1 + geo.axis], wp[2 - geo.axis], wa[1 + geo.axis]];
@@ -989,17 +987,12 @@ impl Controller {
 impl Controller {
     /// The end of a tick: the motor model, the observer and the step residuals over the next
     /// interval (k Ts, (k + 1) Ts], with the command the plant holds over it: this tick's if it
-    /// answers the measurement (`f_cmd`), the one read before the measurement (Late), or the
-    /// step's (Held). Through the lag (exact for a held command, the plant's own
+    /// answers the measurement (`f_cmd`), else the step's (`applied`, set by `advance`). Through the lag (exact for a held command, the plant's own
     /// discretisation) this is the thrust the rotors give if healthy.
     fn predict_next(&mut self, g: &Gains, inp: &Inputs, how: Sample, f_cmd: &Vector4<f64>, c: &fdi::Correction) {
         let (p, ts) = (self.cfg, self.cfg.ts);
         let v = &p.vehicle;
-        let next = match how {
-            Sample::Answered => *f_cmd,
-            Sample::Late => self.held_next,
-            Sample::Held => self.applied,
-        };
+        let next = if how == Sample::Answered { *f_cmd } else { self.applied };
         self.applied = next;
         // The rotors' speeds follow the thrust they give: a rotor handled as failed at what is
         // left of it (the plant's loss scales the thrust, and its speed with it).

@@ -25,7 +25,7 @@ fn controller(ftc_mode: i32, failed: Option<usize>) -> (Controller, Gains, Input
         c.supervisor.on_flag(j, FtcMode::from_int(ftc_mode), 0.0);
     }
     let held = c.out.f_cmd;
-    c.advance(&g, &inp, 0.1, &held, |_, _| {}).unwrap();
+    c.advance(|| g, &inp, 0.1, &held, |_, _| {}).unwrap();
     (c, g, inp)
 }
 

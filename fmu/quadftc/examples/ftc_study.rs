@@ -155,7 +155,7 @@ fn run(c: &Case, tweak: &dyn Fn(&mut Store), verbose: bool) -> M {
         let inp = inputs(&meas, t);
         ctrl.answer(&g, &inp);
         let cmd = ctrl.out.f_cmd;
-        ctrl.advance(&g, &inp, h, &cmd, |_, _| {}).unwrap();
+        ctrl.advance(|| g, &inp, h, &cmd, |_, _| {}).unwrap();
         sim.advance(&cmd, &loss, &Vector4::zeros(), h, |_| {}).unwrap();
         meas = sim.measure();
         let tt = t + h;

@@ -769,9 +769,10 @@ impl Model for QuadFtc {
         // The command the plant holds over this step: the last one the master could read.
         let held = Vector4::new(io.real(V::FCmd1), io.real(V::FCmd2), io.real(V::FCmd3), io.real(V::FCmd4));
         let c = self.ctrl.as_mut().ok_or("the controller was not initialized")?;
-        let g = gains(io, &c.cfg);
-        let (t0, ts) = (self.t0, c.cfg.ts);
-        c.advance(&g, &inp, h, &held, |k, ev| log_event(log, ev, t0 + k as f64 * ts))?;
+        let (cfg, t0, ts) = (c.cfg, self.t0, c.cfg.ts);
+        // the tunable gains are read only if a tick runs (an answered 1 ms step runs none)
+        let store: &Store = io;
+        c.advance(|| gains(store, &cfg), &inp, h, &held, |k, ev| log_event(log, ev, t0 + k as f64 * ts))?;
         if !finite(c) {
             return Err(format!("the control law produced a non-finite command at t = {}", t0 + c.elapsed).into());
         }
