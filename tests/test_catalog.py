@@ -101,4 +101,5 @@ def test_a_bound_that_does_not_hold_is_reported():
     [row] = run_batch([e])
     assert row["violations"] and "detection_time" in row["violations"][0], row
     m = dict(row["metrics"])
-    assert violations(spec, m) and m["detection_time"] == pytest.approx(0.006)
+    # The flag of the sample 5 ms after the fault, in that sample's row.
+    assert violations(spec, m) and m["detection_time"] == pytest.approx(0.005)

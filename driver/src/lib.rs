@@ -6,7 +6,9 @@
 //! communication point t, (1) the scripted inputs for t are set, (2) the connected inputs are set
 //! in dependency order: the controller's from the plant's outputs at t, then the plant's from the
 //! controller's outputs, read after that (they depend directly on its inputs: the command
-//! answers the measurement of t), (3) both FMUs step from t to t + h.
+//! answers the measurement of t), (3) the row of t is recorded (the controller's columns are the
+//! command the plant holds over the step and the flags decided on the measurement of t), (4) both
+//! FMUs step from t to t + h.
 
 pub mod batch;
 pub mod catalog;
@@ -476,17 +478,23 @@ impl CoSim {
         let n = ((stop - start) / h - 1e-9).ceil() as usize;
         for k in 0..=n {
             let t = (start + k as f64 * h).min(stop);
-            if every > 0 && (k % every == 0 || k == n) {
+            let record = every > 0 && (k % every == 0 || k == n);
+            if k == n && !record {
+                break;
+            }
+            inputs.clear();
+            script(t, &mut inputs);
+            self.apply(&inputs)?;
+            self.exchange()?;
+            // Recorded after the exchange: a row holds the controller's answer to the measurement
+            // of its point, the command the plant holds from there (its flags decided on it).
+            if record {
                 self.record(&mut trace, t)?;
             }
             if k == n {
                 break;
             }
             let step = (start + (k + 1) as f64 * h).min(stop) - t;
-            inputs.clear();
-            script(t, &mut inputs);
-            self.apply(&inputs)?;
-            self.exchange()?;
             self.ctrl.do_step(t, step)?;
             self.plant.do_step(t, step)?;
         }

@@ -157,3 +157,42 @@ fn longer_communication_steps_fly_both_scenarios_without_false_alarms() {
         }
     }
 }
+
+#[test]
+fn a_row_holds_the_command_the_plant_holds_over_its_step_and_the_flag_decided_on_its_sample() {
+    // Ideal motors: over a step the plant produces exactly what it holds, so the thrust it
+    // reports at the end of the step is the command recorded at its start (clamped, times the
+    // effectiveness). At 20 ms steps a total loss entering at 14 s shows in the sample of
+    // 14.02 s, and that row's command answers it.
+    let mut e = scenario1(2, 14.0, false, 3.985);
+    e.step = 0.02;
+    let (tr, m) = run(&e);
+    let t = &tr.time;
+    for i in 1..=4 {
+        let (cmd, f) = (tr.col(&format!("F_cmd_{i}")), tr.col(&format!("F_{i}")));
+        for k in 0..t.len() - 1 {
+            let eff = if i == 2 && t[k] >= 14.0 - 1e-9 { 0.0 } else { 1.0 };
+            let held = (eff * cmd[k]).clamp(0.0, e.f_max);
+            assert_eq!(
+                f[k + 1],
+                held,
+                "rotor {i} over [{}, {}]: produced {} for the row's command {}",
+                t[k],
+                t[k + 1],
+                f[k + 1],
+                cmd[k]
+            );
+        }
+    }
+    let d = m.detection_time.unwrap();
+    assert!((d - 0.02).abs() < 1e-9, "flagged in the row of the first sample after the fault: {d}");
+    let k = t.iter().position(|&x| (x - 14.02).abs() < 1e-9).unwrap();
+    let cmd4 = tr.col("F_cmd_4");
+    assert!(
+        cmd4[k] < cmd4[k - 1] - 0.1,
+        "the opposite rotor's command falls in that row: {} -> {}",
+        cmd4[k - 1],
+        cmd4[k]
+    );
+    assert_survives(&e, &m, false);
+}

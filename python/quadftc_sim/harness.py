@@ -8,7 +8,9 @@
 
 Stepping order (identical to the native Rust driver, quadsim): at each communication point t,
 (1) the scripted inputs for t are set, (2) each FMU's connected inputs are set from the other's
-outputs at t, (3) the controller then the plant step from t to t + h.
+outputs at t (the controller's first: its outputs answer them), (3) the row of t is recorded (the
+controller's columns are the command the plant holds over the step), (4) the controller then the
+plant step from t to t + h.
 """
 
 from __future__ import annotations
@@ -196,27 +198,35 @@ class CoSim:
         n = int(math.ceil((stop - start) / h - 1e-9))
         time = np.empty(n + 1)
         data = np.empty((n + 1, len(self._rec_order)))
-        for k in range(n + 1):
-            t = min(start + k * h, stop)
+        def record(k: int, t: float) -> None:
             time[k] = t
             row = []
             for slave, getter, vrs, _ in self._rec_calls:
                 row.extend(slave.call(getter, vrs))
             data[k] = row
-            if k == n:
-                break
-            step = min(start + (k + 1) * h, stop) - t
-            # outputs_first: every connected output read before any input is set
+
+        for k in range(n + 1):
+            t = min(start + k * h, stop)
+            # A row holds what the plant holds from its point: in dependency order the
+            # controller's answer (recorded after the exchange); outputs first, what was read
+            # (recorded before any input is set: a read after the set would be a read of the
+            # answer, which the controller would take for the command the plant holds).
             read = [(dst, self._vr[sd][1], src.call("getReal", self._vr[sd][0]))
                     for src, dst, sd in ((self.plant, self.ctrl, "p"), (self.ctrl, self.plant, "c"))] \
                 if self.outputs_first else None
+            if read is not None:
+                record(k, t)
             for s, name, value in script(t):
                 side[s].set(name, value)
             if read is None:
                 self._exchange()
+                record(k, t)
             else:
                 for dst, vr, x in read:
                     dst.call("setReal", vr, x)
+            if k == n:
+                break
+            step = min(start + (k + 1) * h, stop) - t
             self.ctrl.call("doStep", t, step)
             self.plant.call("doStep", t, step)
         return Trace(time, {name: data[:, i] for i, name in enumerate(self._rec_order)})
