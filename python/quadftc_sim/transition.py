@@ -1,0 +1,386 @@
+"""The best transition any controller could fly after a rotor loss (docs/ftc_real_motors.md,
+section 8): an optimal control problem on the plant's own discrete dynamics, solved with CasADi
+and IPOPT, for the campaign's lost runs.
+
+The plant model here is quadplant's sub-step (plant/src/lib.rs, `Quad::substep`): first-order
+rotor lag, effectiveness, the rigid body of eq. (1) with the rotors' gyroscopic term and the
+reaction torque of their speed changes, RK4, the quaternion normalised. Its parameters are read
+from the plant FMU's modelDescription (the one table they are generated from) and the case's
+entry; `replay` checks it against a native trace.
+
+The problem, from the communication point the fault enters at (the state of the native trace
+there):
+- the command over the first step is the controller's (the fault shows in the next sample at the
+  earliest); from then on every rotor's command is free in [0, F_max], held over each
+  communication step, as a controller's is (the controller never commands beyond its limits);
+- the information is perfect: the fault, the plant and its mass are known at that first sample,
+  with no noise, and the optimiser sees the future;
+- `relaxed`: minimise the peak altitude drop over the horizon, nothing asked of the end. Every
+  flight that is not lost keeps its drop under the lost band over this horizon, so a relaxed
+  optimum above the band means no controller can fly the case (up to the local optimality of
+  IPOPT: it starts from the controller's own flight, and the optimum is never worse than that);
+- `recovered`: the same with a recovered state at the horizon (not sinking, thrust axis within
+  10 degrees of vertical, roll and pitch rates within 1 rad/s): an optimum under the band shows a
+  flight that survives the transition, which the controller did not find.
+
+    python -m quadftc_sim.transition target/campaign/results.csv [--seed 1] [--horizon 2.5]
+
+flies the lost runs of a campaign again natively with their traces and prints the table of
+docs/ftc_real_motors.md, section 8 (a few minutes per case).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .harness import FMU_DIR, Trace
+
+PARAMS = ("m", "L", "Ix", "Iy", "Iz", "b", "d", "J_m", "K1", "K2", "K3", "K4", "K5", "K6", "g")
+RECOVERED_TILT = math.radians(10.0)
+RECOVERED_RATE = 1.0  # rad/s, roll and pitch
+SUBSTEP = 1e-3  # the plant's sub-step, at most (MAX_SUBSTEP in plant/src/sim.rs; test_transition holds them equal)
+
+
+def vehicle(plant_fmu: Path | None = None) -> dict[str, float]:
+    """The plant's parameter defaults, from its modelDescription."""
+    from fmpy import read_model_description
+
+    md = read_model_description(str(plant_fmu or FMU_DIR / "quadplant.fmu"))
+    start = {v.name: v.start for v in md.modelVariables}
+    v = {n: float(start[n]) for n in PARAMS}
+    v["F_max"], v["motor_tau"] = float(start["F_max"]), float(start["motor_tau"])
+    return v
+
+
+@dataclass
+class Problem:
+    name: str
+    v: dict             # vehicle parameters, the case's plant values applied
+    eff: np.ndarray     # rotor effectiveness after the fault
+    h: float            # communication step
+    n_sub: int          # model sub-steps per step
+    x0: np.ndarray      # p, v, q (w, x, y, z), body rates, lagged thrusts at the fault's point
+    held: np.ndarray    # the controller's commands, one row per step (what the plant held)
+    z_trace: np.ndarray  # the plant's altitude at each point of the native flight
+    failed: int
+    loss: float
+
+    @property
+    def steps(self) -> int:
+        return len(self.held)
+
+    @property
+    def margin(self) -> float:
+        """Thrust at zero roll/pitch torque over the weight (campaign.thrust_margin)."""
+        return 2 * self.v["F_max"] * (2 - self.loss) / (self.v["m"] * self.v["g"])
+
+
+def quat_from_euler(phi: float, theta: float, psi: float) -> list[float]:
+    """ZYX Euler angles to (w, x, y, z), as nalgebra's from_euler_angles."""
+    cr, sr = math.cos(phi / 2), math.sin(phi / 2)
+    cp, sp = math.cos(theta / 2), math.sin(theta / 2)
+    cy, sy = math.cos(psi / 2), math.sin(psi / 2)
+    return [cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy,
+            cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy]
+
+
+def problem(spec, trace: Trace, v: dict, horizon: float, substep_max: float = SUBSTEP) -> Problem:
+    """The case (a resolved catalogue entry, catalog.Spec) from the communication point its
+    single fault enters at."""
+    pl = spec.plant
+    if (int(pl.get("model", 2)), bool(pl.get("thrust_limits", True)), bool(pl.get("rotor_reaction", True))) != (2, True, True):
+        raise ValueError(f"{spec.name}: the model is of the rigid body with rotor limits and reaction torque")
+    if len(spec.faults) != 1 or spec.faults[0].get("via", "input") != "input":
+        raise ValueError(f"{spec.name}: one rotor loss through the plant's input")
+    v = dict(v)
+    for k, x in pl.items():
+        if k in v:
+            v[k] = float(x)
+    (f,) = spec.faults
+    h = float(spec.step)
+    eff = np.ones(4)
+    eff[f["rotor"] - 1] = 1.0 - f["loss"]
+    t = trace.time
+    j0 = int(np.searchsorted(t, f["time"] - 1e-9))
+    steps = int(round(horizon / h))
+    if j0 + steps >= len(t):
+        raise ValueError(f"{spec.name}: the trace ends before the horizon")
+    c = lambda n, j: float(trace[n][j])  # noqa: E731
+    # The row of the point the fault enters at shows the thrusts produced before it, which are
+    # the lagged states (nothing failed before).
+    lag = [c(f"F_{i}", j0) for i in range(1, 5)]
+    x0 = np.array([c("x", j0), c("y", j0), c("z", j0), c("x_dot", j0), c("y_dot", j0), c("z_dot", j0),
+                   *quat_from_euler(c("phi", j0), c("theta", j0), c("psi", j0)),
+                   c("p", j0), c("q", j0), c("r", j0), *lag])
+    held = np.array([[c(f"F_cmd_{i}", j0 + j) for i in range(1, 5)] for j in range(steps)])
+    return Problem(spec.name, v, eff, h, max(1, math.ceil(h / substep_max - 1e-9)), x0, held,
+                   np.asarray(trace["z"][j0:j0 + steps + 1], dtype=float), f["rotor"] - 1, float(f["loss"]))
+
+
+def substep(P: Problem):
+    """One plant sub-step as a CasADi function (x, u) -> x."""
+    import casadi as ca
+
+    v, hs = P.v, P.h / P.n_sub
+    inertia = ca.DM([v["Ix"], v["Iy"], v["Iz"]])
+    k_rot = ca.DM([v["K1"], v["K2"], v["K3"]])
+    k_tr = ca.DM([v["K4"], v["K5"], v["K6"]])
+    x, u = ca.SX.sym("x", 17), ca.SX.sym("u", 4)
+    a = 1.0 - math.exp(-hs / v["motor_tau"]) if v["motor_tau"] > 0 else 1.0
+    lag0 = x[13:17]
+    lag1 = lag0 + (u - lag0) * a
+    f0, f1 = P.eff * lag0, P.eff * lag1
+
+    def omega_r(f):  # w2 + w4 - w1 - w3; smoothed at zero speed (the derivative of sqrt), which
+        # leaves each speed 1 rad/s low of the plant's at speed (of 200 to 360): J_m Omega within 0.5 %
+        w = [ca.sqrt(ca.fmax(f[i], 0) / v["b"] + 1.0) - 1.0 for i in range(4)]
+        return w[1] + w[3] - w[0] - w[2]
+
+    om = omega_r(f1)
+    tau_z = -v["J_m"] * (om - omega_r(f0)) / hs  # the reaction of the rotors' speed change
+    thrust = ca.sum1(f1)
+    kd = v["d"] / v["b"]
+    torque = ca.vertcat(v["L"] * (f1[3] - f1[1]), v["L"] * (f1[2] - f1[0]),
+                        kd * (f1[0] - f1[1] + f1[2] - f1[3]) + tau_z)
+
+    def rhs(s):
+        q = s[6:10] / ca.norm_2(s[6:10])
+        w = s[10:13]
+        ez = ca.vertcat(2 * (q[1] * q[3] + q[0] * q[2]), 2 * (q[2] * q[3] - q[0] * q[1]), 1 - 2 * (q[1] ** 2 + q[2] ** 2))
+        acc = ez * (thrust / v["m"]) - k_tr * s[3:6] / v["m"] - ca.vertcat(0, 0, v["g"])
+        mom = inertia * w + ca.vertcat(0, 0, v["J_m"] * om)
+        dw = (torque - ca.cross(w, mom) - k_rot * w) / inertia
+        p = s[6:10]
+        dq = 0.5 * ca.vertcat(-p[1] * w[0] - p[2] * w[1] - p[3] * w[2], p[0] * w[0] + p[2] * w[2] - p[3] * w[1],
+                              p[0] * w[1] - p[1] * w[2] + p[3] * w[0], p[0] * w[2] + p[1] * w[1] - p[2] * w[0])
+        return ca.vertcat(s[3:6], acc, dq, dw)
+
+    s = x[0:13]
+    k1 = rhs(s)
+    k2 = rhs(s + hs / 2 * k1)
+    k3 = rhs(s + hs / 2 * k2)
+    k4 = rhs(s + hs * k3)
+    sn = s + hs / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return ca.Function("substep", [x, u], [ca.vertcat(sn[0:6], sn[6:10] / ca.norm_2(sn[6:10]), sn[10:13], lag1)])
+
+
+def fly(P: Problem, phi, commands: np.ndarray) -> np.ndarray:
+    """The model's states at every sub-step under commands held over each step."""
+    x = np.asarray(P.x0, dtype=float)
+    out = [x]
+    for u in np.clip(commands, 0.0, P.v["F_max"]):
+        for _ in range(P.n_sub):
+            x = np.asarray(phi(x, u)).ravel()
+            out.append(x)
+    return np.array(out)
+
+
+def replay(P: Problem, phi=None) -> float:
+    """The largest altitude difference between the model under the controller's commands and the
+    native flight, at the communication points until the native vehicle comes within 5 cm of the
+    ground (the model has none)."""
+    X = fly(P, phi or substep(P), P.held)
+    air = np.cumprod(P.z_trace > 0.05).astype(bool)
+    return float(np.max(np.abs(X[:: P.n_sub, 2] - P.z_trace)[air]))
+
+
+def tilt(X: np.ndarray) -> np.ndarray:
+    return np.degrees(np.arccos(np.clip(1 - 2 * (X[:, 7] ** 2 + X[:, 8] ** 2), -1, 1)))
+
+
+def optimise(P: Problem, phi, start: np.ndarray, recovered: bool, max_iter: int = 1000, exact: bool = False) -> dict:
+    """Least peak altitude drop from the commands `start` (multiple shooting, one node a sub-step;
+    IPOPT with a limited-memory Hessian, or the exact one)."""
+    import casadi as ca
+
+    M, ns, fmax = P.steps, P.n_sub, P.v["F_max"]
+    N = M * ns
+    o = ca.Opti()
+    X, U, s = o.variable(17, N + 1), o.variable(4, M), o.variable()
+    o.subject_to(X[:, 0] == P.x0)
+    o.subject_to(o.bounded(0, ca.vec(X[13:17, 1:]), fmax))
+    o.subject_to(U[:, 0] == P.held[0])  # decided before the fault shows
+    o.subject_to(o.bounded(0, ca.vec(U[:, 1:]), fmax))
+    held = ca.horzcat(*[U[:, j] for j in range(M) for _ in range(ns)])
+    o.subject_to(X[:, 1:] == phi.map(N)(X[:, :-1], held))
+    z0 = P.x0[2]
+    o.subject_to(z0 - X[2, :] <= s)
+    if recovered:
+        q = X[6:10, N]
+        o.subject_to(X[5, N] >= 0)
+        o.subject_to(1 - 2 * (q[1] ** 2 + q[2] ** 2) >= math.cos(RECOVERED_TILT))
+        o.subject_to(o.bounded(-RECOVERED_RATE, X[10:12, N], RECOVERED_RATE))
+    # A small penalty on the command's changes: a unique, smooth optimum (it moves the drop by
+    # far less than a millimetre).
+    o.minimize(s + 1e-4 * ca.sumsqr(U[:, 1:] - U[:, :-1]) / fmax ** 2)
+    X0 = fly(P, phi, start)
+    o.set_initial(X, X0.T)
+    o.set_initial(U, np.clip(start, 0, fmax).T)
+    o.set_initial(s, float(np.max(z0 - X0[:, 2])))
+    o.solver("ipopt", {"print_time": False}, {"max_iter": max_iter, "print_level": 0, "tol": 1e-6, "sb": "yes",
+                                              "mu_strategy": "adaptive",
+                                              "hessian_approximation": "exact" if exact else "limited-memory"})
+    try:
+        sol, ok = o.solve(), True
+    except RuntimeError:
+        sol, ok = o.debug, False
+    Uo = np.clip(np.array(sol.value(U)).reshape(4, M).T, 0.0, fmax)  # IPOPT may overstep a bound by its tolerance
+    Xo = fly(P, phi, Uo)  # the answer flown again on the model, not read off the solver
+    ends = bool(Xo[-1, 5] >= -1e-3 and tilt(Xo[-1:])[0] <= math.degrees(RECOVERED_TILT) + 0.01
+                and np.all(np.abs(Xo[-1, 10:12]) <= RECOVERED_RATE + 1e-3))
+    return {"converged": bool(ok and (ends or not recovered)), "ends_recovered": ends, "status": o.return_status(),
+            "drop": float(np.max(z0 - Xo[:, 2])), "commands": Uo, "states": Xo}
+
+
+def study(P: Problem) -> dict:
+    """The relaxed and the recovered optimum from the controller's flight (polished with the exact
+    Hessian where the limited-memory one did not converge); the relaxed one again from the recovered answer if that is lower (a recovered
+    flight is a relaxed one too)."""
+    phi = substep(P)
+    t0 = time.time()
+    out = {"name": P.name, "margin": P.margin, "loss": P.loss, "step": P.h, "motor_tau": P.v["motor_tau"],
+           "model_error": replay(P, phi), "controller_drop": float(np.max(P.z_trace[0] - P.z_trace))}
+
+    def best(start, recovered):
+        r = optimise(P, phi, start, recovered)
+        if r["converged"]:
+            return r
+        again = optimise(P, phi, r["commands"], recovered, max_iter=300, exact=True)
+        better = again["converged"] and (not r["converged"] or again["drop"] <= r["drop"])
+        return again if better else r
+
+    res = {kind: best(P.held, kind == "recovered") for kind in ("relaxed", "recovered")}
+    rec, rel = res["recovered"], res["relaxed"]
+    if rec["converged"] and (not rel["converged"] or rec["drop"] < rel["drop"]):
+        again = best(rec["commands"], False)
+        if again["converged"] and again["drop"] <= rec["drop"]:
+            res["relaxed"] = again
+        elif not rel["converged"] or rec["drop"] < rel["drop"]:
+            res["relaxed"] = rec  # a recovered flight is a relaxed one
+    for kind, r in res.items():
+        opp = (P.failed + 2) % 4
+        out[kind] = {"converged": r["converged"], "ends_recovered": r["ends_recovered"], "status": r["status"],
+                     "drop": r["drop"],
+                     "opposite_mean": float(np.mean(r["commands"][1:, opp]) / P.v["F_max"]),
+                     "max_tilt": float(np.max(tilt(r["states"])))}
+    out["seconds"] = round(time.time() - t0, 1)
+    return out
+
+
+def tilted_spin(v: dict, rho: float, m: float | None = None) -> dict:
+    """The spinning hover after a total loss with the opposite rotor at rho times the pair's
+    thrust (Mueller and D'Andrea's relaxed hover with rho > 0): body rates w n, with n the body
+    direction of the vertical, constant; the opposite rotor's torque about the failed rotor's
+    axis held by w x (I w + J_m Omega e3); the pair at equal thrust f, (2 + rho) f n_z = m g.
+    Rotor 2 failed (the others alike by symmetry). Returns the pair's thrust f, the spin rate and
+    the tilt of the spin axis in the body."""
+    import casadi as ca
+
+    m = v["m"] if m is None else m
+    inertia = ca.DM([v["Ix"], v["Iy"], v["Iz"]])
+    k_rot = ca.DM([v["K1"], v["K2"], v["K3"]])
+    x = ca.SX.sym("x", 5)  # spin rate, n, f
+    w, n, f = x[0], x[1:4], x[4]
+    f4 = rho * f
+    torque = ca.vertcat(v["L"] * f4, 0, v["d"] / v["b"] * (2 * f - f4))
+    om = ca.sqrt(f4 / v["b"]) - 2 * ca.sqrt(f / v["b"])
+    wv = w * n
+    g = ca.vertcat(ca.cross(wv, inertia * wv + ca.vertcat(0, 0, v["J_m"] * om)) + k_rot * wv - torque,
+                   (2 + rho) * f * n[2] - m * v["g"], ca.sumsqr(n) - 1)
+    solver = ca.nlpsol("spin", "ipopt", {"x": x, "f": f, "g": g}, {"ipopt.print_level": 0, "print_time": 0, "ipopt.sb": "yes"})
+    r = solver(x0=[10, 0, 0, 1, m * v["g"] / 2], lbg=0, ubg=0, lbx=[0.1, -1, -1, 0, 1e-3], ubx=[100, 1, 1, 1, 100])
+    if not solver.stats()["success"]:
+        raise RuntimeError(f"no spinning hover at rho = {rho}")
+    xs = np.array(r["x"]).ravel()
+    return {"rho": rho, "pair_thrust": float(xs[4]), "spin_rate": float(xs[0]), "axis_tilt": math.degrees(math.acos(xs[3])),
+            "n": xs[1:4].tolist()}
+
+
+def lost_entries(results: Path, seed: int) -> list[dict]:
+    """The catalogue entries of a campaign's lost runs (drawn again from its seed)."""
+    from .campaign import controller_defaults, draw_cases, fmu_path
+
+    rows = list(csv.DictReader(open(results)))
+    meta = json.loads((results.parent / "campaign.json").read_text()) if (results.parent / "campaign.json").exists() else {}
+    d = controller_defaults(fmu_path("quadftc"))
+    cases = draw_cases(meta.get("runs", max(int(r["id"]) for r in rows) + 1), meta.get("seed", seed), d["m"], d["g"],
+                       meta.get("tell_motor_tau", True), tuple(meta.get("window", (10.0, 20.0))), meta.get("after", 20.0))
+    return [cases[int(r["id"])]["entry"] for r in rows if r.get("status") == "ok" and r["survived"] == "0"]
+
+
+def markdown(rows: list[dict], band: float) -> str:
+    def cell(r):
+        return f"{100 * r['drop']:.0f}" + ("" if r["converged"] else " (not converged)")
+
+    lines = [f"| case | loss | margin | step (ms) | lag (ms) | controller (cm) | relaxed optimum (cm) | "
+             f"recovered optimum (cm) | verdict |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in sorted(rows, key=lambda r: r["margin"]):
+        rel, rec = r["relaxed"], r["recovered"]
+        if rel["converged"] and rel["drop"] > band:
+            verdict = "cannot be flown"
+        elif rec.get("ends_recovered", rec["converged"]) and rec["drop"] <= band:
+            verdict = "can be flown"  # the commands flown again on the model end recovered
+        else:
+            verdict = "open"
+        lines.append(f"| {r['name']} | {r['loss']:.2f} | {r['margin']:.3f} | {1e3 * r['step']:g} | "
+                     f"{1e3 * r['motor_tau']:.0f} | {100 * min(r['controller_drop'], 9.99):.0f} | {cell(rel)} | "
+                     f"{cell(rec)} | {verdict} |")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    from .catalog import Catalog
+    from .native import load_trace, run_batch
+
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("results", type=Path, nargs="?", help="a campaign's results.csv (its campaign.json beside it)")
+    ap.add_argument("--seed", type=int, default=1, help="the campaign's seed, if campaign.json is missing")
+    ap.add_argument("--horizon", type=float, default=2.5, help="seconds after the fault")
+    ap.add_argument("--min-loss", type=float, default=0.85, help="only losses from this on (the transition)")
+    ap.add_argument("--only", nargs="*", help="case names")
+    ap.add_argument("--substep", type=float, default=SUBSTEP,
+                    help="the model's sub-step at most (s; the plant's by default, 2e-3 halves the work)")
+    ap.add_argument("--json", type=Path, help="write the rows here")
+    ap.add_argument("--tilted-spin", action="store_true",
+                    help="print the spinning hover's pair thrust against the opposite rotor's share, and stop")
+    a = ap.parse_args(argv)
+    if a.tilted_spin:
+        v, mass = vehicle(), None
+        base = tilted_spin(v, 0.0, mass)["pair_thrust"]
+        print("| opposite rotor / pair | pair's thrust (N) | margin gained | spin (rad/s) | spin axis tilt (deg) |")
+        print("|---|---|---|---|---|")
+        for rho in (0.0, 0.05, 0.1, 0.15, 0.2, 0.3):
+            e = tilted_spin(v, rho, mass)
+            print(f"| {rho:.2f} | {e['pair_thrust']:.3f} | {100 * (base / e['pair_thrust'] - 1):+.1f} % | "
+                  f"{e['spin_rate']:.2f} | {e['axis_tilt']:.1f} |")
+        return 0
+    entries = [e for e in lost_entries(a.results, a.seed) if e["faults"][0]["loss"] >= a.min_loss
+               and (not a.only or e["name"] in a.only)]
+    v, cat = vehicle(), Catalog.load()
+    rows, band = [], 0.0
+    with tempfile.TemporaryDirectory() as d:
+        run_batch(entries, trace_dir=Path(d))
+        for e in entries:
+            spec = cat.resolve(e)
+            band = spec.windows["lost_band"]
+            r = study(problem(spec, load_trace(Path(d) / f"{e['name']}.npy"), v, a.horizon, a.substep))
+            print(json.dumps(r), file=sys.stderr, flush=True)
+            rows.append(r)
+    if a.json:
+        a.json.write_text(json.dumps(rows, indent=1))
+    print(markdown(rows, band))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

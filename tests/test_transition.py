@@ -1,0 +1,89 @@
+"""The optimal-transition study (quadftc_sim.transition, docs/ftc_real_motors.md section 8): its
+model is the plant (a native flight re-flown on it, to the millimetre), and its optimiser
+improves on the controller's own transition, which it starts from."""
+import math
+
+import numpy as np
+import pytest
+
+from quadftc_sim.catalog import Catalog
+from quadftc_sim.native import load_trace, run_batch
+from quadftc_sim.transition import fly, optimise, problem, replay, substep, tilt, vehicle
+
+HOVER = 0.65 * 9.81 / 4
+
+
+def entry(name, step, tau, loss, f_max=2.5 * HOVER, m=0.65, reference="takeoff"):
+    return {"name": name, "presets": ["physical"], "ctrl": {"F_max": f_max, "motor_tau": tau, "comm_step": step},
+            "plant": {"F_max": f_max, "motor_tau": tau, "m": m}, "reference": reference,
+            "faults": [{"time": 10.0071, "rotor": 2, "loss": loss}], "step": step, "stop": 14.0}
+
+
+CASES = [entry("long_steps_total", 0.02, 0.03, 1.0), entry("short_steps_partial", 0.002, 0.045, 0.9, m=0.7),
+         entry("circle_total", 0.005, 0.02, 1.0, f_max=2.3 * HOVER, reference="circle")]
+
+
+@pytest.fixture(scope="module")
+def flown(tmp_path_factory):
+    d = tmp_path_factory.mktemp("traces")
+    rows = run_batch(CASES, trace_dir=d)
+    assert [r["status"] for r in rows] == ["ok"] * len(CASES)
+    cat, v = Catalog.load(), vehicle()
+    return {e["name"]: (cat.resolve(e), load_trace(d / f"{e['name']}.npy"), v) for e in CASES}
+
+
+@pytest.mark.parametrize("name", [e["name"] for e in CASES])
+def test_the_model_is_the_plant(flown, name):
+    spec, trace, v = flown[name]
+    P = problem(spec, trace, v, horizon=1.5)
+    assert P.x0[2] == pytest.approx(1.0, abs=0.01), "from hover at 1 m"
+    assert replay(P) < 1e-3, "the controller's commands flown on the model give the native altitude"
+
+
+def test_the_optimum_beats_the_transition_it_starts_from(flown):
+    spec, trace, v = flown["long_steps_total"]
+    P = problem(spec, trace, v, horizon=0.6)
+    phi = substep(P)
+    ctrl = float(np.max(P.x0[2] - fly(P, phi, P.held)[:, 2]))
+    r = optimise(P, phi, P.held, recovered=False, exact=True)
+    assert r["converged"], r["status"]
+    assert r["drop"] < ctrl - 1e-3, (r["drop"], ctrl)
+    assert np.all(r["commands"] >= -1e-9) and np.all(r["commands"] <= P.v["F_max"] + 1e-9)
+    assert np.array_equal(r["commands"][0], P.held[0]), "the first step's command is decided before the fault shows"
+    assert np.max(P.x0[2] - r["states"][:, 2]) == pytest.approx(r["drop"], abs=1e-12)
+
+
+def test_a_recovered_optimum_ends_recovered(flown):
+    spec, trace, v = flown["long_steps_total"]
+    P = problem(spec, trace, v, horizon=1.0)
+    r = optimise(P, substep(P), P.held, recovered=True, exact=True)
+    assert r["converged"], r["status"]
+    end = r["states"][-1]
+    assert end[5] >= -1e-6 and tilt(r["states"][-1:])[0] <= 10.0 + 1e-6 and np.all(np.abs(end[10:12]) <= 1 + 1e-6)
+    assert r["drop"] < 0.1, "at 2.5 x hover a total loss costs centimetres"
+
+
+def test_the_tilted_spin_is_a_hover_of_the_plant_and_its_family_starts_at_the_papers():
+    from quadftc_sim.transition import Problem, tilted_spin
+
+    v = vehicle()
+    two = tilted_spin(v, 0.0)
+    assert two["pair_thrust"] == pytest.approx(v["m"] * v["g"] / 2, rel=1e-6) and two["axis_tilt"] < 1e-3
+    assert two["spin_rate"] == pytest.approx(v["d"] / v["b"] * v["m"] * v["g"] / v["K3"], rel=1e-6), "12.73 rad/s"
+    e = tilted_spin(v, 0.15)
+    assert e["pair_thrust"] < 0.97 * two["pair_thrust"], "the opposite rotor's share lifts more than it tilts away"
+    # Held on the plant's own model: body rates w n and the attitude that puts n vertical stay put.
+    n = np.array(e["n"])
+    axis = np.cross(n, [0, 0, 1.0])
+    ang = math.acos(n[2])
+    q = np.r_[math.cos(ang / 2), axis / np.linalg.norm(axis) * math.sin(ang / 2)]
+    f = e["pair_thrust"]
+    thrusts = np.array([f, 0.0, f, 0.15 * f])
+    x0 = np.r_[0, 0, 1, 0, 0, 0, q, e["spin_rate"] * n, thrusts]
+    P = Problem("spin", dict(v, F_max=10.0), np.array([1.0, 0.0, 1.0, 1.0]), 1e-3, 1, x0, np.tile(thrusts, (1, 1)),
+                np.zeros(2), 1, 1.0)
+    x1 = fly(P, substep(P), P.held)[-1]
+    # Off the equilibrium the opposite rotor's torque alone would change the rates by 0.01 rad/s
+    # in this millisecond; the model's smoothed rotor speeds (1 rad/s low) leave 2e-5.
+    assert np.allclose(x1[10:13], x0[10:13], atol=1e-4), (x1[10:13], x0[10:13])
+    assert abs(x1[5]) < 1e-6, "no vertical acceleration"
