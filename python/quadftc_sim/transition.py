@@ -18,12 +18,12 @@ there):
 - `relaxed`: minimise the peak altitude drop over the horizon, nothing asked of the end. Every
   flight that is not lost keeps its drop under the lost band over this horizon, so a relaxed
   optimum above the band means no controller can fly the case (up to the local optimality of
-  IPOPT: it starts from the controller's own flight, and the optimum is never worse than that);
+  IPOPT, which starts from the controller's own flight);
 - `recovered`: the same with a recovered state at the horizon (not sinking, thrust axis within
   10 degrees of vertical, roll and pitch rates within 1 rad/s): an optimum under the band shows a
   flight that survives the transition, which the controller did not find.
 
-    python -m quadftc_sim.transition target/campaign/results.csv [--seed 1] [--horizon 2.5]
+    python -m quadftc_sim.transition target/campaign/results.csv [--horizon 2.0] [--substep 0.002]
 
 flies the lost runs of a campaign again natively with their traces and prints the table of
 docs/ftc_real_motors.md, section 8 (a few minutes per case).
@@ -244,8 +244,8 @@ def optimise(P: Problem, phi, start: np.ndarray, recovered: bool, max_iter: int 
 
 def study(P: Problem) -> dict:
     """The relaxed and the recovered optimum from the controller's flight (polished with the exact
-    Hessian where the limited-memory one did not converge); the relaxed one again from the recovered answer if that is lower (a recovered
-    flight is a relaxed one too)."""
+    Hessian where the limited-memory one did not converge); the relaxed one again from the
+    recovered answer if that is lower (a recovered flight is a relaxed one too)."""
     phi = substep(P)
     t0 = time.time()
     out = {"name": P.name, "margin": P.margin, "loss": P.loss, "step": P.h, "motor_tau": P.v["motor_tau"],
@@ -266,7 +266,8 @@ def study(P: Problem) -> dict:
         if again["converged"] and again["drop"] <= rec["drop"]:
             res["relaxed"] = again
         elif not rel["converged"] or rec["drop"] < rel["drop"]:
-            res["relaxed"] = rec  # a recovered flight is a relaxed one
+            # A recovered flight is a relaxed one, but not a relaxed optimum: no lower bound.
+            res["relaxed"] = dict(rec, converged=False)
     for kind, r in res.items():
         opp = (P.failed + 2) % 4
         out[kind] = {"converged": r["converged"], "ends_recovered": r["ends_recovered"], "status": r["status"],
@@ -345,7 +346,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("results", type=Path, nargs="?", help="a campaign's results.csv (its campaign.json beside it)")
     ap.add_argument("--seed", type=int, default=1, help="the campaign's seed, if campaign.json is missing")
-    ap.add_argument("--horizon", type=float, default=2.5, help="seconds after the fault")
+    ap.add_argument("--horizon", type=float, default=2.0, help="seconds after the fault")
     ap.add_argument("--min-loss", type=float, default=0.85, help="only losses from this on (the transition)")
     ap.add_argument("--only", nargs="*", help="case names")
     ap.add_argument("--substep", type=float, default=SUBSTEP,
