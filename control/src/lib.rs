@@ -45,8 +45,12 @@ pub struct Config {
     pub obs: [f64; 5],
     /// spin mode (ftc_mode 2): LQR weights
     pub spin: SpinWeights,
-    /// spin mode: the opposite rotor's thrust as a fraction of its neighbours' mean (0: stopped)
+    /// spin mode: the opposite rotor's largest thrust as a fraction of its neighbours' mean, the
+    /// tilted spin (0: stopped, the untilted design); the share at a yaw rate is the largest up
+    /// to this whose spin axis tilts at most `opposite_tilt_max` in the body (spin::trim)
     pub opposite_fraction: f64,
+    /// spin mode: the largest tilt of the spin axis in the body the opposite rotor may ask for [rad]
+    pub opposite_tilt_max: f64,
     /// after a handled failure, descend at `Gains::land_rate` and touch down
     pub land_after_fault: bool,
     /// Most ticks one `advance` may run (the bound on the work of one communication step)
@@ -448,7 +452,18 @@ impl Controller {
             let (w, r_min) = if cfg.augmented() { cfg.spin_aug_design() } else { (cfg.spin, spin::R_MIN) };
             let comm = if cfg.delayed() { cfg.comm_step } else { 0.0 };
             let lag = cfg.design_lag();
-            (0..4).map(|j| Schedule::new(v, j, &w, cfg.ts, lag, comm, r_min)).collect::<Result<Vec<_>, _>>()?
+            if !(cfg.opposite_fraction.is_finite() && cfg.opposite_tilt_max.is_finite()) {
+                return Err(format!(
+                    "opposite_fraction = {} and opposite_tilt_max = {} must be finite",
+                    cfg.opposite_fraction, cfg.opposite_tilt_max
+                ));
+            }
+            (0..4)
+                .map(|j| {
+                    Schedule::new(v, j, &w, cfg.ts, lag, comm, r_min)
+                        .map(|s| s.tilted(v, cfg.opposite_fraction, cfg.opposite_tilt_max))
+                })
+                .collect::<Result<Vec<_>, _>>()?
         } else {
             Vec::new()
         };
@@ -856,12 +871,12 @@ impl Controller {
             fa[j] *= left_j;
             let wa = self.alloc.wrench(&fa);
             let motor = [wp[1 + geo.axis], wp[2 - geo.axis], wa[1 + geo.axis]];
-            let (tau, u_t) = spin::control(s, v, &sp.acc, &rot, &inp.body_rates, &motor, how == Sample::Answered);
+            let (tau, u_t, rho) = spin::control(s, v, &sp.acc, &rot, &inp.body_rates, &motor, how == Sample::Answered);
             u[0] = u_t;
             u[1 + geo.axis] = tau;
             let mut f = Vector4::zeros();
             let extra = self.spin_extra;
-            let mut half = (u_t - 2.0 * extra).max(0.0) / (2.0 + p.opposite_fraction);
+            let mut half = (u_t - 2.0 * extra).max(0.0) / (2.0 + rho);
             let mut d = tau / (2.0 * v.l);
             if p.augmented() && p.thrust_limits {
                 if t - self.supervisor.t_switch < g.spin_boost {
@@ -880,7 +895,7 @@ impl Controller {
             }
             f[geo.pair.0] = half - d;
             f[geo.pair.1] = half + d;
-            f[geo.opposite] = p.opposite_fraction * half + extra;
+            f[geo.opposite] = rho * half + extra;
             if extra > 0.0 {
                 f[j] = extra / left_j;
             }

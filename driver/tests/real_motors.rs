@@ -165,3 +165,35 @@ fn a_spin_mode_after_the_four_rotor_mode_keeps_what_the_failed_rotor_still_gives
     assert!(!m.lost && err < 0.3, "{err} m off the altitude reference");
     in_limits(&e, &m);
 }
+
+#[test]
+fn the_tilted_spin_lifts_with_the_opposite_rotor_too() {
+    // opposite_fraction 0.15 (tilt unbounded): the opposite rotor at 0.15 of the pair, the spin
+    // axis tilted in the body so that the gyroscopic terms hold its torque. The nonlinear
+    // equilibrium (python -m quadftc_sim.transition --tilted-spin) has the pair at 3.074 N
+    // against 3.188 N with the rotor stopped (3.6 % less) and the axis 15.2 degrees off body z.
+    // The transition pays for it (drop 6.6 cm, tilt 50 degrees, 3.3 m off, against 0.7 cm, 14
+    // degrees and 0.2 m stopped): docs/ftc_real_motors.md, section 9.
+    for rotor in 1..=4 {
+        let mut e = total(rotor, 0.02, 0.02);
+        e.extra.push((Side::Controller, "opposite_fraction", Value::Real(0.15)));
+        e.extra.push((Side::Controller, "opposite_tilt_max", Value::Real(1.0)));
+        let (tr, m) = run(&e);
+        let n = &e.name;
+        assert!(!m.lost && m.stable && m.max_alt_drop < 0.1, "{n}: lost {} drop {}", m.lost, m.max_alt_drop);
+        in_limits(&e, &m);
+        // the last 5 s, in the spinning hover
+        let from = tr.time.iter().position(|&t| t >= 25.0).unwrap();
+        let mean = |c: &str| tr.col(c)[from..].iter().sum::<f64>() / (tr.time.len() - from) as f64;
+        let opposite = (rotor + 1) % 4 + 1;
+        let pair: Vec<usize> = (1..=4).filter(|&i| i != rotor && i != opposite).collect();
+        let f_pair = 0.5 * (mean(&format!("F_cmd_{}", pair[0])) + mean(&format!("F_cmd_{}", pair[1])));
+        let f_opp = mean(&format!("F_cmd_{opposite}"));
+        let (phi, theta) = (tr.col("phi"), tr.col("theta"));
+        let tilt = (from..tr.time.len()).map(|k| (phi[k].cos() * theta[k].cos()).acos().to_degrees()).sum::<f64>()
+            / (tr.time.len() - from) as f64;
+        assert!((f_pair - 3.074).abs() < 0.01, "{n}: the pair's mean thrust {f_pair} N");
+        assert!((f_opp / f_pair - 0.15).abs() < 0.005, "{n}: the opposite rotor at {} of the pair", f_opp / f_pair);
+        assert!((tilt - 15.2).abs() < 1.0, "{n}: the spin axis {tilt} deg off body z");
+    }
+}

@@ -20,7 +20,7 @@
 //! (`model_lag`), and for communication steps longer than Ts it is discretised at the step with
 //! one step of delay (`Schedule::new`); docs/ftc_real_motors.md has the reasons and the numbers.
 
-use nalgebra::{SMatrix, SVector, Vector3};
+use nalgebra::{SMatrix, SVector, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
 use quad_model::Vehicle;
@@ -100,13 +100,92 @@ pub struct Schedule {
     pub answered: SMatrix<f64, N_GRID, NZ>,
     /// whether the design is the delayed one (and `answered` is filled)
     pub delayed: bool,
+    /// row i: the tilted spin's trim at the i-th yaw rate of the grid (`trim`; zero with the
+    /// opposite rotor stopped)
+    pub trims: SMatrix<f64, N_GRID, NT>,
+}
+
+/// The trim of the tilted spin at one yaw rate: (p, q, n_x, n_y) of the equilibrium, the torque
+/// d the opposite rotor gives about the other axis there, and its share rho of the pair's mean.
+pub const NT: usize = 6;
+pub type Trim = SVector<f64, NT>;
+
+/// The tilted spin (Mueller and D'Andrea's relaxed hover with the opposite rotor on): the
+/// opposite rotor at a share rho of the pair's mean thrust gives a torque d about the axis the
+/// pair cannot act on. With the pair at equal thrust (no torque of its own) the spin's
+/// gyroscopic terms hold d when the spin axis tilts in the body: the equilibrium of the
+/// linearised model, A x + E d = 0, where n is the body direction of the vertical and lies along
+/// w (n_x = p / r, n_y = q / r). Every rotor then lifts: at rho 0.15 the pair needs 3.7 % less
+/// (docs/ftc_real_motors.md, section 9). The share is the largest up to `rho_max` whose tilt
+/// stays within `tilt_max` [rad]: at low spin rates the gyroscopic terms are weak and the share
+/// falls towards zero, so the transition starts as the untilted design. Zero where the model has
+/// no equilibrium (r = 0) or rho_max is 0.
+pub fn trim(v: &Vehicle, g: &Geometry, r: f64, rho_max: f64, tilt_max: f64) -> Trim {
+    if !(rho_max > 0.0 && tilt_max > 0.0 && r != 0.0) {
+        return Trim::zeros();
+    }
+    let other = 1 - g.axis;
+    // The opposite rotor's torque about the other axis per newton (eq. 2).
+    let mut unit = Vector4::zeros();
+    unit[g.opposite] = 1.0;
+    let s_o = quad_model::mixer::wrench(v, &unit)[1 + other];
+    let s_max = tilt_max.min(1.0).sin();
+    // At a given r the rate equations are linear in (p, q): Euler's x and y rows are bilinear
+    // in the rates. Their equilibrium with the pair's torque zero and d on the other axis,
+    // per newton-metre; the residual rotor speed, the pair's thrust and the share are solved
+    // together by a few fixed-point passes (the tilt's sine is nearly linear in rho).
+    let (mut rho, mut nz, mut rates) = (rho_max, 1.0, [0.0; 2]);
+    for _ in 0..8 {
+        let f = v.m * v.g / ((2.0 + rho) * nz);
+        let omega = -g.spin_sign * (2.0 * (f / v.b).sqrt() - (rho * f / v.b).sqrt());
+        let (a, _) = model_at(v, g, r, omega);
+        let a2 = a.fixed_view::<2, 2>(0, 0).into_owned();
+        let mut e = nalgebra::Vector2::zeros();
+        e[other] = if other == 0 { 1.0 / v.ix } else { 1.0 / v.iy };
+        let Some(per) = a2.try_inverse().map(|ai| -(ai * e)) else {
+            return Trim::zeros();
+        };
+        // n is the body direction of the vertical, along w = (p, q, r)
+        let sine = |rho: f64| {
+            let pq = per * (s_o * rho * v.m * v.g / ((2.0 + rho) * nz));
+            pq.norm() / (pq.norm_squared() + r * r).sqrt()
+        };
+        rho = if sine(rho_max) <= s_max {
+            rho_max
+        } else {
+            // bisection on the increasing sine
+            let (mut lo, mut hi) = (0.0, rho_max);
+            for _ in 0..50 {
+                let mid = 0.5 * (lo + hi);
+                if sine(mid) > s_max {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            lo
+        };
+        let pq = per * (s_o * rho * f);
+        rates = [pq[0], pq[1]];
+        nz = r.abs() / (pq.norm_squared() + r * r).sqrt();
+    }
+    let f = v.m * v.g / ((2.0 + rho) * nz);
+    let w = (rates[0] * rates[0] + rates[1] * rates[1] + r * r).sqrt();
+    if !(w.is_finite() && rho.is_finite()) {
+        return Trim::zeros();
+    }
+    Trim::new(rates[0], rates[1], rates[0] / w * r.signum(), rates[1] / w * r.signum(), s_o * rho * f, rho)
 }
 
 /// The linearised model (continuous) at yaw rate r.
 pub fn model(v: &Vehicle, g: &Geometry, r: f64) -> (M4, SVector<f64, 4>) {
     // Residual rotor speed with the two neighbours at half the hover thrust each.
     let w = (v.m * v.g / 2.0 / v.b).sqrt();
-    let omega = -g.spin_sign * 2.0 * w;
+    model_at(v, g, r, -g.spin_sign * 2.0 * w)
+}
+
+/// The same with residual rotor speed `omega` (signed about body z).
+pub fn model_at(v: &Vehicle, g: &Geometry, r: f64, omega: f64) -> (M4, SVector<f64, 4>) {
     let a = ((v.iy - v.iz) * r - v.j_m * omega) / v.ix;
     let b = ((v.iz - v.ix) * r + v.j_m * omega) / v.iy;
     #[rustfmt::skip]
@@ -209,7 +288,7 @@ impl Schedule {
         let mut gains = SMatrix::<f64, N_GRID, NZ>::zeros();
         let mut answered = SMatrix::<f64, N_GRID, NZ>::zeros();
         for i in 0..N_GRID {
-            let r = -R_MAX + 2.0 * R_MAX * i as f64 / (N_GRID - 1) as f64;
+            let r = grid_rate(i);
             let r = if r.abs() < r_min {
                 if r == 0.0 {
                     geometry.spin_sign * r_min
@@ -243,24 +322,51 @@ impl Schedule {
                 gains.fixed_view_mut::<1, 4>(i, 0).copy_from(&k);
             }
         }
-        Ok(Schedule { geometry, gains, answered, delayed })
+        Ok(Schedule { geometry, gains, answered, delayed, trims: SMatrix::zeros() })
     }
 
     /// The gain at yaw rate r (linear interpolation, clamped to the grid); `answered`: of the
     /// design for a command that answers its own measurement (where the design is delayed).
     pub fn gain(&self, r: f64, answered: bool) -> KS {
         let table = if answered && self.delayed { &self.answered } else { &self.gains };
-        let x = ((r.clamp(-R_MAX, R_MAX) + R_MAX) / (2.0 * R_MAX)) * (N_GRID - 1) as f64;
-        let i = (x.floor() as usize).min(N_GRID - 2);
-        let f = x - i as f64;
+        let (i, f) = grid_point(r);
         table.row(i) * (1.0 - f) + table.row(i + 1) * f
+    }
+
+    /// The schedule with the tilted spin's trims (`trim`) at the grid's rates themselves (below
+    /// r_min the gain is that of r_min, the trim that of the rate).
+    pub fn tilted(mut self, v: &Vehicle, rho_max: f64, tilt_max: f64) -> Self {
+        for i in 0..N_GRID {
+            self.trims.set_row(i, &trim(v, &self.geometry, grid_rate(i), rho_max, tilt_max).transpose());
+        }
+        self
+    }
+
+    /// The tilted spin's trim at yaw rate r (interpolated as the gain).
+    pub fn trim(&self, r: f64) -> Trim {
+        let (i, f) = grid_point(r);
+        (self.trims.row(i) * (1.0 - f) + self.trims.row(i + 1) * f).transpose()
     }
 }
 
-/// One tick of the spin controller: the torque about the pair's axis and the collective thrust.
-/// `acc` is the desired acceleration with gravity (world frame) from the position loop, `rot`
-/// the body-to-world rotation, `w` the body rates, `motor` (tau_c, tau_d) the modelled torques of
-/// the lagged rotors and the torque command the plant holds (zero gains where unused).
+/// The i-th yaw rate of the grid.
+fn grid_rate(i: usize) -> f64 {
+    -R_MAX + 2.0 * R_MAX * i as f64 / (N_GRID - 1) as f64
+}
+
+/// The grid interval of yaw rate r (clamped to the grid) and the fraction into it.
+fn grid_point(r: f64) -> (usize, f64) {
+    let x = ((r.clamp(-R_MAX, R_MAX) + R_MAX) / (2.0 * R_MAX)) * (N_GRID - 1) as f64;
+    let i = (x.floor() as usize).min(N_GRID - 2);
+    (i, x - i as f64)
+}
+
+/// One tick of the spin controller: the torque about the pair's axis, the collective thrust and
+/// the opposite rotor's share of the pair's mean. `acc` is the desired acceleration with gravity
+/// (world frame) from the position loop, `rot` the body-to-world rotation, `w` the body rates,
+/// `motor` (tau_c, tau_d) the modelled torques of the lagged rotors and the torque command the
+/// plant holds (zero gains where unused). The state is the deviation from the trim at the
+/// measured yaw rate (zero with the opposite rotor stopped, the untilted design bit for bit).
 pub fn control(
     s: &Schedule,
     v: &Vehicle,
@@ -269,14 +375,20 @@ pub fn control(
     w: &Vector3<f64>,
     motor: &[f64; 3],
     answered: bool,
-) -> (f64, f64) {
+) -> (f64, f64, f64) {
     let n_world = acc.normalize();
     let n = rot.transpose() * n_world;
-    let x = SVector::<f64, NZ>::from_column_slice(&[w[0], w[1], n[0], n[1], motor[0], motor[1], motor[2]]);
+    let t = s.trim(w[2]);
+    #[rustfmt::skip]
+    let x = SVector::<f64, NZ>::from_column_slice(&[
+        w[0] - t[0], w[1] - t[1], n[0] - t[2], n[1] - t[3], motor[0], motor[1] - t[4], motor[2],
+    ]);
     let tau = -(s.gain(w[2], answered) * x)[0];
-    // Thrust: the desired force projected on the thrust axis.
-    let u_t = v.m * acc.dot(&rot.column(2));
-    (tau, u_t.max(0.0))
+    // Thrust: the desired force projected on the thrust axis; tilted by n_z in the trim, the
+    // thrust axis gives n_z of it along the spin axis.
+    let nz2 = 1.0 - t[2] * t[2] - t[3] * t[3];
+    let u_t = v.m * acc.dot(&rot.column(2)) / nz2;
+    (tau, u_t.max(0.0), t[5])
 }
 
 #[cfg(test)]
@@ -332,6 +444,47 @@ mod tests {
                 };
                 assert!(rho < 1.0, "tau {tau} comm {comm} r {r}: spectral radius {rho}");
             }
+        }
+    }
+
+    #[test]
+    fn the_trim_is_the_tilted_spin_of_the_rigid_body() {
+        // Against the nonlinear spinning hover with the opposite rotor at 0.15 of the pair
+        // (python -m quadftc_sim.transition --tilted-spin: 11.77 rad/s about an axis tilted 15.2
+        // degrees in the body, the pair at 3.074 N): the trim at that body yaw rate, and Euler's
+        // equation balanced at the trim's rates.
+        let v = Vehicle::default();
+        for failed in 0..4 {
+            let g = Geometry::new(failed);
+            let r = g.spin_sign * 11.77 * 15.2f64.to_radians().cos();
+            let t = trim(&v, &g, r, 0.15, 1.0);
+            assert_eq!(t[5], 0.15);
+            let nz = (1.0 - t[2] * t[2] - t[3] * t[3]).sqrt();
+            let tilt = nz.acos().to_degrees();
+            assert!((tilt - 15.2).abs() < 0.2, "rotor {} lost: tilt {tilt} deg", failed + 1);
+            let f = v.m * v.g / (2.15 * nz);
+            assert!((f - 3.074).abs() < 0.005, "pair thrust {f}");
+            // the pair at equal thrust, the opposite rotor at 0.15 of it: Euler's x and y rows
+            let mut fv = Vector4::zeros();
+            fv[g.pair.0] = f;
+            fv[g.pair.1] = f;
+            fv[g.opposite] = 0.15 * f;
+            let wr = quad_model::mixer::wrench(&v, &fv);
+            assert!((wr[2 - g.axis] - t[4]).abs() < 1e-12 && wr[1 + g.axis] == 0.0);
+            let omega = -g.spin_sign * (2.0 * (f / v.b).sqrt() - (0.15 * f / v.b).sqrt());
+            let w = Vector3::new(t[0], t[1], r);
+            let h = Vector3::new(v.ix * w[0], v.iy * w[1], v.iz * w[2] + v.j_m * omega);
+            let k = Vector3::new(v.k_rot[0], v.k_rot[1], v.k_rot[2]);
+            let rest = Vector3::new(wr[1], wr[2], 0.0) - w.cross(&h) - k.component_mul(&w);
+            assert!(rest[0].abs() < 1e-9 && rest[1].abs() < 1e-9, "{rest}");
+            // n, the body direction of the vertical, lies along w
+            assert!((Vector3::new(t[2], t[3], nz) - w.normalize() * r.signum()).norm() < 1e-12);
+            // where tilt_max binds the share falls with the spin rate
+            let slow = trim(&v, &g, 0.3 * r, 0.15, 0.1);
+            assert!(slow[5] < 0.15 && slow[5] > 0.0);
+            assert!((slow[2].hypot(slow[3]) - 0.1f64.sin()).abs() < 1e-9);
+            assert_eq!(trim(&v, &g, 0.0, 0.15, 0.3), Trim::zeros());
+            assert_eq!(trim(&v, &g, r, 0.0, 0.3), Trim::zeros());
         }
     }
 

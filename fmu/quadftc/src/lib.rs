@@ -322,7 +322,7 @@ variable_table! { V, OWN;
         OppositeFraction,
         "1",
         0.0,
-        "ftc_mode 2: thrust of the rotor opposite the failed one, as a fraction of its neighbours' mean (0: stopped)"
+        "ftc_mode 2: largest thrust of the rotor opposite the failed one, as a fraction of its neighbours' mean: the tilted spin (0: stopped)"
     ).min(0.0).max(1.0),
     LandAfterFault = Variable::typed_parameter(
         "land_after_fault",
@@ -482,6 +482,13 @@ variable_table! { V, OWN;
         "Most controller ticks one fmi2DoStep may run (default: 1 hour at Ts = 1 ms); a longer step is refused \
          with fmi2Error before any work"
     ),
+    OppositeTiltMax = Variable::parameter(
+        "opposite_tilt_max",
+        OppositeTiltMax,
+        "rad",
+        0.1,
+        "ftc_mode 2: largest tilt of the spin axis in the body that the opposite rotor's share may ask for"
+    ).min(0.0).max(1.0),
 }
 
 static TABLE: [Variable; V::COUNT + 15] = with_vehicle(OWN);
@@ -540,6 +547,7 @@ pub fn config(io: &Store) -> Config {
             r_torque: io.real(V::SpinRTorque),
         },
         opposite_fraction: io.real(V::OppositeFraction),
+        opposite_tilt_max: io.real(V::OppositeTiltMax),
         land_after_fault: io.boolean(V::LandAfterFault),
         max_step_ticks: io.integer(V::MaxStepTicks).max(1) as u64,
         motor_tau: io.real(V::MotorTau),
