@@ -197,3 +197,96 @@ fn the_tilted_spin_lifts_with_the_opposite_rotor_too() {
         assert!((tilt - 15.2).abs() < 1.0, "{n}: the spin axis {tilt} deg off body z");
     }
 }
+
+/// A vehicle other than the paper's on both FMUs: (name, parameters, mass).
+fn vehicles() -> [(&'static str, Vec<(&'static str, f64)>); 2] {
+    let heavy = vec![
+        ("m", 1.5),
+        ("L", 0.25),
+        ("Ix", 0.02),
+        ("Iy", 0.02),
+        ("Iz", 0.035),
+        ("b", 5e-5),
+        ("d", 1.2e-6),
+        ("J_m", 1e-4),
+        ("K1", 0.03),
+        ("K2", 0.03),
+        ("K3", 0.03),
+        ("K4", 0.02),
+        ("K5", 0.02),
+        ("K6", 0.02),
+    ];
+    let small = vec![
+        ("m", 0.3),
+        ("L", 0.12),
+        ("Ix", 0.0015),
+        ("Iy", 0.0015),
+        ("Iz", 0.0028),
+        ("b", 1e-5),
+        ("d", 2.4e-7),
+        ("J_m", 1e-5),
+        ("K1", 0.004),
+        ("K2", 0.004),
+        ("K3", 0.004),
+        ("K4", 0.005),
+        ("K5", 0.005),
+        ("K6", 0.005),
+    ];
+    [("heavy", heavy), ("small", small)]
+}
+
+#[test]
+fn other_vehicles_are_diagnosed_and_flown_as_the_papers() {
+    // A 1.5 kg vehicle of 2.7 times the paper's inertia and a 0.3 kg one of a fifth: the
+    // observer's gains are the paper's design applied to the accelerations (ObserverGains::
+    // kappa). Unscaled, the small vehicle's estimate diverged (non-finite at 23 s, an error) and
+    // its total losses were read as 0.77; the heavy one's were diagnosed in 11 ms.
+    for (name, params) in vehicles() {
+        let m = params.iter().find(|p| p.0 == "m").unwrap().1;
+        let hover = m * 9.81 / 4.0;
+        let with = |mut e: Experiment, k: f64| {
+            e.f_max = k * hover;
+            for (n, x) in &params {
+                e.extra.push((Side::Plant, n, Value::Real(*x)));
+                e.extra.push((Side::Controller, n, Value::Real(*x)));
+            }
+            e
+        };
+        for rotor in 1..=4 {
+            let e = with(total(rotor, 0.02, 0.02), 2.5);
+            let (tr, m) = run(&e);
+            let n = &e.name;
+            assert_eq!(m.detected_rotor, rotor as i32, "{name} {n}: diagnosis");
+            assert!(m.detection_time.unwrap() <= 0.008, "{name} {n}: detected after {:?}", m.detection_time);
+            // a total loss goes to the spin mode at once, not through the four-rotor mode
+            let tf = e.t_fault().unwrap();
+            let state = tr.col("ftc_state");
+            let first = (0..tr.time.len()).find(|&k| tr.time[k] >= tf && state[k] != 0.0).unwrap();
+            assert_eq!(state[first], 2.0, "{name} {n}: first handled as ftc_state {}", state[first]);
+            assert!(
+                !m.lost && m.stable && m.max_alt_drop < 0.05,
+                "{name} {n}: lost {} drop {}",
+                m.lost,
+                m.max_alt_drop
+            );
+            assert!(
+                m.max_tilt_deg < 25.0 && m.max_horiz_exc < 0.5,
+                "{name} {n}: {} deg, {} m",
+                m.max_tilt_deg,
+                m.max_horiz_exc
+            );
+            in_limits(&e, &m);
+        }
+        let mut e = with(
+            Experiment::new("partial", Setting::Physical, Kind::Scenario1 { rotor: 2, t_fault: 14.0, loss: 0.65 }),
+            2.2,
+        );
+        e.extra.push((Side::Plant, "motor_tau", Value::Real(0.02)));
+        e.extra.push((Side::Controller, "motor_tau", Value::Real(0.02)));
+        let (tr, m) = run(&e);
+        let (err, spin) = after_fault(&e, &tr);
+        assert!(!spin && !m.lost && err < 0.2, "{name} partial 0.65: spin mode {spin}, {err} m off");
+        let (_, m) = run(&with(Experiment::new("healthy", Setting::Physical, Kind::Hover), 2.5));
+        assert!(!m.false_alarm && m.detected_rotor == 0, "{name}: a healthy hover flagged rotor {}", m.detected_rotor);
+    }
+}

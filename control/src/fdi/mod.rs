@@ -24,6 +24,12 @@ pub struct ObserverGains {
     pub m1: M48,
     pub m2: M48,
     pub k_bar: M8,
+    /// (Ix, Iy, Iz, m) over the paper's vehicle's: the printed gains are the paper's design, so
+    /// they are applied to the accelerations a fault causes (M1 and the sliding term scaled by
+    /// kappa), and the observer's error dynamics are the paper's on any vehicle (unscaled, a
+    /// vehicle of a fifth of the inertia makes the loop of eq. 19 five times faster, beyond
+    /// forward Euler at 1 ms: the estimate diverges). 1 on the paper's vehicle.
+    pub kappa: Vector4<f64>,
     pub lambda: f64,
     /// s' = alpha |M2 e_y| (not given in the paper)
     pub alpha: f64,
@@ -38,14 +44,16 @@ pub struct ObserverGains {
 impl ObserverGains {
     /// The paper's printed matrices. M2: rows 1-3 as printed (117/17008, 117/17014, 67/9817);
     /// row 4 recomputed from E_d^T Y with 1/m (the printed 4/555 was computed with the arm
-    /// length 0.23 where 1/m belongs).
+    /// length 0.23 where 1/m belongs), of the paper's vehicle (Vehicle::default, the design's).
     pub fn paper(ix: f64, iy: f64, iz: f64, m: f64, lambda: f64, alpha: f64, l_k: f64, s_max: f64, k_max: f64) -> Self {
         let (a, r) = (0.87, 127.62);
+        let p = quad_model::Vehicle::default();
         let mut y = M8::zeros();
         let mut k_bar = M8::zeros();
         let mut m1 = M48::zeros();
         let mut m2 = M48::zeros();
-        let m2_printed = [(117.0, 17008.0), (117.0, 17014.0), (67.0, 9817.0), (a / m, r / m)];
+        let m2_printed = [(117.0, 17008.0), (117.0, 17014.0), (67.0, 9817.0), (a / p.m, r / p.m)];
+        let kappa = Vector4::new(ix / p.ix, iy / p.iy, iz / p.iz, m / p.m);
         for i in 0..4 {
             y[(i, i)] = r;
             y[(i + 4, i + 4)] = r;
@@ -55,8 +63,8 @@ impl ObserverGains {
             k_bar[(i + 4, i + 4)] = 200.0;
             k_bar[(i, i + 4)] = 1.0;
             k_bar[(i + 4, i)] = 1.0;
-            m1[(i, i)] = a;
-            m1[(i, i + 4)] = r;
+            m1[(i, i)] = a * kappa[i];
+            m1[(i, i + 4)] = r * kappa[i];
             m2[(i, i)] = m2_printed[i].0;
             m2[(i, i + 4)] = m2_printed[i].1;
         }
@@ -66,6 +74,7 @@ impl ObserverGains {
             m1,
             m2,
             k_bar,
+            kappa,
             lambda,
             alpha,
             l_k,
@@ -104,8 +113,7 @@ impl Observer {
         let e = self.x_hat - y;
         let m2e = gains.m2 * e;
         let n = m2e.norm();
-        // Sliding term v = -s M2 e_y / |M2 e_y| (eq. 11 with M2, as the proof pairs E_d with M2).
-        let v = if n > 1e-12 { -m2e * (self.s / n) } else { Vector4::zeros() };
+        let v = sliding(gains, &m2e, self.s);
         let ye = gains.y * e;
         let corr = gains.k_bar * e + ye * (self.k_hat / 2.0);
         let vf = Vector4::from_fn(|i, _| v[i] + self.f_hat[i]);
@@ -125,6 +133,17 @@ impl Observer {
             dx[i + 4] = gains.g[i] * (u[i] + c.vf[i]) + delta[i] - c.corr[i + 4];
         }
         self.x_hat += dx * t;
+    }
+}
+
+/// The sliding term v = -s M2 e_y / |M2 e_y| (eq. 11 with M2, as the proof pairs E_d with M2),
+/// per channel scaled by kappa (ObserverGains::kappa).
+fn sliding(gains: &ObserverGains, m2e: &Vector4<f64>, s: f64) -> Vector4<f64> {
+    let n = m2e.norm();
+    if n > 1e-12 {
+        -m2e.component_mul(&gains.kappa) * (s / n)
+    } else {
+        Vector4::zeros()
     }
 }
 
@@ -152,9 +171,7 @@ impl Observer {
     /// 0.003 N m with the test noise).
     pub fn injection(&self, gains: &ObserverGains, y: &V8) -> Vector4<f64> {
         let e = self.x_hat - y;
-        let m2e = gains.m2 * e;
-        let n = m2e.norm();
-        let v = if n > 1e-12 { -m2e * (self.s / n) } else { Vector4::zeros() };
+        let v = sliding(gains, &(gains.m2 * e), self.s);
         let corr = gains.k_bar * e + gains.y * e * (self.k_hat / 2.0);
         Vector4::from_fn(|i, _| self.f_hat[i] + v[i] - corr[i + 4] / gains.g[i])
     }
@@ -365,6 +382,15 @@ mod tests {
         ObserverGains::paper(7.5e-3, 7.5e-3, 1.3e-2, 0.65, 4.0, 1e-4, 1e-3, 0.1, 1.0)
     }
 
+    /// One forward-Euler step of the double integrators: rates' = g u + gravity.
+    fn linear_plant(g: &ObserverGains, x: &mut V8, u: &Vector4<f64>, gravity: &Vector4<f64>, dt: f64) {
+        for i in 0..4 {
+            let acc = g.g[i] * u[i] + gravity[i];
+            x[i] += x[i + 4] * dt;
+            x[i + 4] += acc * dt;
+        }
+    }
+
     /// A linear test case: a double integrator per channel driven by u plus a constant fault.
     /// The estimate must converge to the fault (roll within ~10 ms, thrust within ~1.5 s).
     #[test]
@@ -378,12 +404,7 @@ mod tests {
         let gravity = Vector4::new(0.0, 0.0, 0.0, -9.81);
         for k in 0..3000 {
             obs.step(&g, &x, &u, &gravity, dt);
-            // plant: rates' = g (u + fault) + gravity
-            for i in 0..4 {
-                let acc = g.g[i] * (u[i] + fault[i]) + gravity[i];
-                x[i] += x[i + 4] * dt;
-                x[i + 4] += acc * dt;
-            }
+            linear_plant(&g, &mut x, &(u + fault), &gravity, dt);
             if k == 30 {
                 assert!((obs.f_hat[0] - fault[0]).abs() < 1e-3, "roll at 30 ms: {}", obs.f_hat[0]);
             }
@@ -397,6 +418,35 @@ mod tests {
             );
         }
         assert!(obs.s <= g.s_max && obs.k_hat <= g.k_max);
+    }
+
+    #[test]
+    fn on_a_vehicle_of_other_inertia_the_observer_is_the_papers_in_the_accelerations() {
+        // The same flight on the paper's vehicle and on one of a fifth (and of three times) its
+        // inertia and mass, with the fault of the same acceleration: the estimates agree over
+        // 3 s once scaled back (f_hat / kappa), and stay finite (unscaled, a fifth diverges).
+        let p = quad_model::Vehicle::default();
+        let run = |c: f64| {
+            let g = ObserverGains::paper(c * p.ix, c * p.iy, c * p.iz, c * p.m, 1.0, 1.0, 1.0, 3.0, 3.0);
+            let fault = Vector4::new(-0.01, 0.005, -0.002, -0.7) * c;
+            let u = Vector4::new(0.0, 0.0, 0.0, 0.65 * 9.81 * c);
+            let gravity = Vector4::new(0.0, 0.0, 0.0, -9.81);
+            let (mut x, dt) = (V8::zeros(), 1e-3);
+            let mut obs = Observer::new(&x);
+            let mut worst: f64 = 0.0;
+            for _ in 0..3000 {
+                obs.step(&g, &x, &u, &gravity, dt);
+                linear_plant(&g, &mut x, &(u + fault), &gravity, dt);
+                worst = worst.max(obs.f_hat.norm());
+            }
+            (obs.f_hat / c, obs.injection(&g, &x) / c, worst)
+        };
+        let (f1, i1, _) = run(1.0);
+        for c in [0.2, 3.0] {
+            let (f, i, worst) = run(c);
+            assert!(worst.is_finite() && worst < 10.0 * c, "c = {c}: |f_hat| reached {worst}");
+            assert!((f - f1).norm() < 1e-6 && (i - i1).norm() < 1e-6, "c = {c}: {f} / {i} against {f1} / {i1}");
+        }
     }
 
     #[test]
