@@ -239,8 +239,9 @@ fn vehicles() -> [(&'static str, Vec<(&'static str, f64)>); 2] {
 fn other_vehicles_are_diagnosed_and_flown_as_the_papers() {
     // A 1.5 kg vehicle of 2.7 times the paper's inertia and a 0.3 kg one of a fifth: the
     // observer's gains are the paper's design applied to the accelerations (ObserverGains::
-    // kappa). Unscaled, the small vehicle's estimate diverged (non-finite at 23 s, an error) and
-    // its total losses were read as 0.77; the heavy one's were diagnosed in 11 ms.
+    // kappa), the spin-mode LQR weighs the torque as the acceleration it gives. Unscaled, the
+    // small vehicle's estimate diverged (non-finite at 23 s, an error), its total losses were
+    // read as 0.77 and it fell at 20 ms steps; the heavy one's were diagnosed in 11 ms.
     for (name, params) in vehicles() {
         let m = params.iter().find(|p| p.0 == "m").unwrap().1;
         let hover = m * 9.81 / 4.0;
@@ -286,6 +287,18 @@ fn other_vehicles_are_diagnosed_and_flown_as_the_papers() {
         let (tr, m) = run(&e);
         let (err, spin) = after_fault(&e, &tr);
         assert!(!spin && !m.lost && err < 0.2, "{name} partial 0.65: spin mode {spin}, {err} m off");
+        // 20 ms steps, no lag told (the spin-mode weights scaled to the vehicle's inertia)
+        let mut e = with(total(2, 0.0, 0.0), 2.5);
+        e.step = 0.02;
+        e.extra.push((Side::Controller, "comm_step", Value::Real(0.02)));
+        let (_, m) = run(&e);
+        assert!(
+            !m.lost && m.stable && m.max_alt_drop < 0.05,
+            "{name} 20 ms steps: lost {} drop {}",
+            m.lost,
+            m.max_alt_drop
+        );
+        in_limits(&e, &m);
         let (_, m) = run(&with(Experiment::new("healthy", Setting::Physical, Kind::Hover), 2.5));
         assert!(!m.false_alarm && m.detected_rotor == 0, "{name}: a healthy hover flagged rotor {}", m.detected_rotor);
     }

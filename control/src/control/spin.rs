@@ -280,6 +280,14 @@ impl Schedule {
         let delayed = comm_step > 1.5 * ts;
         let lag = if delayed { motor_tau.max(0.05 * comm_step) } else { motor_tau };
         let geometry = Geometry::new(failed);
+        // The weights are the paper vehicle's: on another vehicle the torque is weighed as the
+        // angular acceleration it gives, r_torque over the squared ratio of the pair axis's
+        // inertia to the paper's (1 on the paper's vehicle). Unscaled, a vehicle of a fifth of
+        // the inertia flies a loop that swings the pair between 0 and F_max and falls at 20 ms
+        // steps; one of 2.7 times is slowed (0.38 m off at 20 ms lag, 0.29 scaled).
+        let paper = Vehicle::default();
+        let ratio = if geometry.axis == 0 { v.ix / paper.ix } else { v.iy / paper.iy };
+        let r_torque = w.r_torque / (ratio * ratio);
         let q = M4::from_diagonal(&SVector::<f64, 4>::new(w.q_rate, w.q_rate, w.q_dir, w.q_dir));
         let mut q6 = M6::zeros();
         q6.fixed_view_mut::<4, 4>(0, 0).copy_from(&q);
@@ -307,18 +315,18 @@ impl Schedule {
                 az.fixed_view_mut::<NS, 1>(0, NS).copy_from(&bd);
                 let mut bz = SVector::<f64, NZ>::zeros();
                 bz[NS] = 1.0;
-                gains.set_row(i, &dlqr(&az, &bz, &q7, w.r_torque).ok_or_else(fail)?);
-                let k = dlqr(&ad, &bd, &q6, w.r_torque).ok_or_else(fail)?;
+                gains.set_row(i, &dlqr(&az, &bz, &q7, r_torque).ok_or_else(fail)?);
+                let k = dlqr(&ad, &bd, &q6, r_torque).ok_or_else(fail)?;
                 answered.fixed_view_mut::<1, NS>(i, 0).copy_from(&k);
             } else if motor_tau > 0.0 {
                 let (a, b) = model_lag(v, &geometry, r, lag);
                 let (ad, bd) = discretise6(&a, &b, ts);
-                let k = dlqr(&ad, &bd, &q6, w.r_torque).ok_or_else(fail)?;
+                let k = dlqr(&ad, &bd, &q6, r_torque).ok_or_else(fail)?;
                 gains.fixed_view_mut::<1, NS>(i, 0).copy_from(&k);
             } else {
                 let (a, b) = model(v, &geometry, r);
                 let (ad, bd) = discretise(&a, &b, ts);
-                let k = dlqr(&ad, &bd, &q, w.r_torque).ok_or_else(fail)?;
+                let k = dlqr(&ad, &bd, &q, r_torque).ok_or_else(fail)?;
                 gains.fixed_view_mut::<1, 4>(i, 0).copy_from(&k);
             }
         }
