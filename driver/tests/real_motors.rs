@@ -139,6 +139,34 @@ fn twenty_ms_communication_steps_fly_both_scenarios() {
 }
 
 #[test]
+fn masters_with_steps_of_30_and_50_ms_are_flown_too() {
+    // Beyond the 20 ms (comm_step told): a total loss survives, a healthy flight with
+    // the test noise raises no flag. (At 100 ms the attitude loop oscillates: docs, Open.)
+    for step in [0.03, 0.05] {
+        let mut e = Experiment::new(
+            &format!("total_step{step}"),
+            Setting::Physical,
+            Kind::Scenario1 { rotor: 3, t_fault: 14.0, loss: 1.0 },
+        );
+        e.step = step;
+        e.extra.push((Side::Controller, "comm_step", Value::Real(step)));
+        let (tr, m) = run(&e);
+        let n = &e.name;
+        let before = tr.time.iter().zip(tr.col("failed_rotor")).filter(|(t, _)| **t < 14.0);
+        assert!(before.into_iter().all(|(_, f)| *f == 0.0), "{n}: a flag before the fault");
+        assert_eq!(m.detected_rotor, 3, "{n}: diagnosis");
+        assert!(!m.lost && m.stable && m.max_alt_drop < 0.15, "{n}: lost {} drop {}", m.lost, m.max_alt_drop);
+        in_limits(&e, &m);
+        let mut e = Experiment::new(&format!("healthy_step{step}"), Setting::Physical, Kind::Hover);
+        e.step = step;
+        e.noise = true;
+        e.extra.push((Side::Controller, "comm_step", Value::Real(step)));
+        let (_, m) = run(&e);
+        assert!(!m.false_alarm && m.detected_rotor == 0 && m.stable, "{}: {m:?}", e.name);
+    }
+}
+
+#[test]
 fn a_spin_mode_after_the_four_rotor_mode_keeps_what_the_failed_rotor_still_gives() {
     // A loss of 0.77 at F_max 2.26 x hover on a plant 8 % heavier, a 29 ms lag told, 10 ms
     // steps (case 2454 of the seed-1 campaign, without its noise): yaw cannot be held on four
