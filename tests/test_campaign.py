@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from quadftc_sim.campaign import (CASE_FIELDS, FIELDS, controller_defaults, draw_cases, effective_delay,
+from quadftc_sim.campaign import (CASE_FIELDS, FIELDS, controller_defaults, draw_cases, effective_delay, scaled_vehicle,
                                   payload_files, read_rows, run_batch, run_campaign, thrust_margin, wilson)
 from quadftc_sim.harness import fmu_path
 
@@ -73,6 +73,28 @@ def test_the_case_distribution():
     off = draw_cases(4000, 1, d["m"], d["g"], tell=False)
     assert not any(x["told"] or "motor_tau" in x["entry"]["ctrl"] for x in off) and max(x["motor_tau"] for x in off) <= 0.020
     assert [x["rotor"] for x in off] == [x["rotor"] for x in c]
+
+
+def test_vehicles_scaled_from_the_papers():
+    # --vehicle-mass: the same draws otherwise, the vehicle on both FMUs scaled to mu, F_max with
+    # the hover thrust; the paper's vehicle at mu = 1 (scaled_vehicle is the identity there)
+    d = controller_defaults(fmu_path("quadftc"))
+    base = draw_cases(500, 1, d["m"], d["g"], tell=True)
+    c = draw_cases(500, 1, d["m"], d["g"], tell=True, vehicle_mass=(0.25, 4.0), vehicle=d["vehicle"])
+    mu = np.array([x["vehicle_mass"] for x in c])
+    assert mu.min() >= 0.25 and mu.max() <= 4.0 and mu.min() < 0.3 and mu.max() > 3.5
+    assert 0.4 < np.mean(mu < 1.0) < 0.6  # log-uniform: half below the paper's
+    assert all(x["vehicle_mass"] == 1.0 for x in base)
+    for x, y in zip(c, base):
+        assert {k: x[k] for k in ("rotor", "loss", "step", "flight", "told")} == {k: y[k] for k in ("rotor", "loss", "step", "flight", "told")}
+        e, m = x["entry"], x["vehicle_mass"]
+        assert e["ctrl"]["m"] == pytest.approx(d["m"] * m) and e["plant"]["m"] == pytest.approx(d["m"] * m * x["mass_ratio"])
+        assert e["ctrl"]["Ix"] == e["plant"]["Ix"] == pytest.approx(d["vehicle"]["Ix"] * m ** (5 / 3))
+        assert e["ctrl"]["F_max"] == pytest.approx(y["entry"]["ctrl"]["F_max"] * m)
+        # the spin rate of a rotor loss, (d/b) m g / K3, is kept
+        spin = lambda v: v["d"] / v["b"] * v["m"] / v["K3"]
+        assert spin(e["ctrl"]) == pytest.approx(spin(d["vehicle"]))
+    assert scaled_vehicle(d["vehicle"], 1.0) == d["vehicle"]
 
 
 def test_same_seed_same_cases_same_results(twice):

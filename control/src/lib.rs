@@ -841,13 +841,14 @@ impl Controller {
         let acc_max = self.thrust_available(g) / v.m;
         let sp =
             self.pid.step(&g.pos, &inp.pos, &inp.vel, &r, &dr, &ddr, e[2], v.m, v.g, &v.k_tr, ts, airborne, acc_max);
-        self.filt[0].step(sp.phi_d, g.filter_wn, ts);
-        self.filt[1].step(sp.theta_d, g.filter_wn, ts);
+        let wn = reference_wn(g.filter_wn, v);
+        self.filt[0].step(sp.phi_d, wn[0], ts);
+        self.filt[1].step(sp.theta_d, wn[1], ts);
         let psi_ref = match partial {
             Some(_) => four_rotor_heading(inp.psi_ref, e[2], de[2], self.yaw_given_up),
             None => inp.psi_ref,
         };
-        self.filt[2].step(psi_ref, g.filter_wn, ts);
+        self.filt[2].step(psi_ref, wn[2], ts);
 
         let spin_mode = p.ftc == FtcMode::Spin && reconf.is_some();
         let mut u = Vector4::new(sp.u_t, 0.0, 0.0, 0.0);
@@ -1103,6 +1104,25 @@ pub fn delayed_gains(k: &control::AsmcGains, cfg: &Config, yaw: bool) -> control
     }
     k.gamma_max = k.gamma_max.min((k_max - k.c).max(0.0) * k.phi);
     k
+}
+
+/// The natural frequency of each axis's set-point filter: `filter_wn` on the paper's vehicle
+/// and on more agile ones; on a less agile vehicle (less angular acceleration per newton of
+/// thrust: m L / Ix for roll, m L / Iy for pitch, (d/b) m / Iz for yaw, against the paper
+/// vehicle's) slower by the square root of the ratio, so that a step of the attitude set-point
+/// asks the rotors for the same share of their thrust as on the paper's vehicle (the filter's
+/// peak acceleration goes with wn^2). Unscaled, vehicles of 2 to 4 times the paper's mass (and,
+/// scaled alike, 1.3 to 1.6 times its length) were asked for 1.3 to 1.6 times that share at the
+/// circle's start, which an untold motor lag made the diagnosis read as a loss (48 false alarms,
+/// 23 of them lost, in 10,000 runs of `campaign --vehicle-mass 0.25 4`).
+pub fn reference_wn(filter_wn: f64, v: &Vehicle) -> [f64; 3] {
+    let p = Vehicle::default();
+    let ratio = [
+        (v.m * v.l / v.ix) / (p.m * p.l / p.ix),
+        (v.m * v.l / v.iy) / (p.m * p.l / p.iy),
+        (v.d_over_b() * v.m / v.iz) / (p.d_over_b() * p.m / p.iz),
+    ];
+    ratio.map(|r| if r < 1.0 { filter_wn * r.sqrt() } else { filter_wn })
 }
 
 /// The angle in [-pi, pi).

@@ -331,3 +331,42 @@ fn other_vehicles_are_diagnosed_and_flown_as_the_papers() {
         assert!(!m.false_alarm && m.detected_rotor == 0, "{name}: a healthy hover flagged rotor {}", m.detected_rotor);
     }
 }
+
+#[test]
+fn a_heavy_vehicle_with_a_lag_not_told_raises_no_false_alarm_at_the_circles_start() {
+    // The paper's vehicle scaled to 4 times its mass (length 1.59 times; campaign.scaled_vehicle's
+    // laws): per newton of thrust it turns 1.59 times slower, and with the set-point filter
+    // unscaled the circle's start at 8 s asked the rotors for 1.59 times the paper vehicle's share
+    // of their thrust; with a 10 ms lag not told the diagnosis read it as a loss of rotor 1 at
+    // 8.013 s (`reference_wn`).
+    let lam = 4f64.cbrt();
+    let paper = [
+        ("m", 0.65, 3),
+        ("L", 0.23, 1),
+        ("Ix", 0.0075, 5),
+        ("Iy", 0.0075, 5),
+        ("Iz", 0.013, 5),
+        ("b", 3.13e-5, 4),
+        ("d", 7.5e-7, 5),
+        ("J_m", 6e-5, 5),
+        ("K1", 0.012, 4),
+        ("K2", 0.012, 4),
+        ("K3", 0.012, 4),
+        ("K4", 0.01, 2),
+        ("K5", 0.01, 2),
+        ("K6", 0.01, 2),
+    ];
+    let mut e = Experiment::new("heavy_circle", Setting::Physical, Kind::Scenario2 { rotor: 1, t_fault: 14.0 });
+    e.f_max = 2.5 * 4.0 * HOVER;
+    for (n, x, k) in paper {
+        e.extra.push((Side::Plant, n, Value::Real(x * lam.powi(k))));
+        e.extra.push((Side::Controller, n, Value::Real(x * lam.powi(k))));
+    }
+    e.extra.push((Side::Plant, "motor_tau", Value::Real(0.01)));
+    let (tr, m) = run(&e);
+    let before = tr.time.iter().zip(tr.col("failed_rotor")).filter(|(t, _)| **t < 14.0);
+    assert!(before.into_iter().all(|(_, f)| *f == 0.0), "a flag before the fault: first at {:?}", m.first_flag_time);
+    assert_eq!(m.detected_rotor, 1);
+    assert!(!m.lost && m.stable, "{m:?}");
+    in_limits(&e, &m);
+}

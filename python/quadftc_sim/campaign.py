@@ -20,6 +20,9 @@ so the same seed gives the same cases; case i uses plant noise seed i):
   probability 1/2
 - flight: hover at 1 m, the circle of Scenario 2, or a straight line at 3 m/s (cruise from 9 s:
   the fault comes at cruise speed), equally likely
+- vehicle: the paper's; with --vehicle-mass LO HI (not part of issue 17's distribution) a vehicle
+  of the paper's scaled to a mass ratio mu log-uniform over [LO, HI] on both FMUs (`scaled_vehicle`;
+  drawn from its own stream, so the other draws stay those of the seed)
 
 Engines: "native" (default) sends batches of cases to `quadsim batch`, one process per Dask
 worker process that keeps the FMUs loaded and resets them between runs; "fmpy" runs each case
@@ -58,22 +61,43 @@ FLIGHTS = {"hover": "takeoff", "circle": "circle", "line": "line"}
 STEPS = [1e-3, 2e-3, 5e-3, 10e-3, 20e-3]
 TELL_STEP = os.environ.get("QUADFTC_TELL_STEP", "1") == "1"
 CASE_FIELDS = ["id", "rotor", "t_fault", "loss", "f_max", "f_max_x_hover", "motor_tau", "told", "mass_ratio",
-               "noise", "step", "flight"]
+               "noise", "step", "flight", "vehicle_mass"]
 FIELDS = CASE_FIELDS + ["status", "detected", "t_detect", "false_alarm", "survived", "crashed", "alt_drop",
                         "horiz_max", "horiz_rms", "error"]
 
 
 def controller_defaults(ctrl_fmu: Path) -> dict:
-    """The controller's start values of m and g, and whether it has the parameter motor_tau."""
+    """The controller's start values of m and g, whether it has the parameter motor_tau, and its
+    vehicle (the parameters of VEHICLE_SCALING by name)."""
     from fmpy import read_model_description
 
     v = {x.name: x for x in read_model_description(str(ctrl_fmu)).modelVariables}
-    return {"m": float(v["m"].start), "g": float(v["g"].start), "motor_tau": "motor_tau" in v}
+    return {"m": float(v["m"].start), "g": float(v["g"].start), "motor_tau": "motor_tau" in v,
+            "vehicle": {k: float(v[k].start) for k in VEHICLE_SCALING if k in v}}
 
 
-def draw_cases(n: int, seed: int, m: float, g: float, tell: bool, window=(10.0, 20.0), after=20.0) -> list[dict]:
-    """The case table: one dict per case (CASE_FIELDS and the catalogue entry under "entry")."""
+# The paper's vehicle (quadftc's defaults) and how each parameter scales with the length scale
+# lam = mu^(1/3) of a vehicle of mass ratio mu: inertia m L^2; the same disk loading, so rotor
+# speed ~ lam^-1/2 and b ~ lam^4; drag torque ~ thrust x rotor radius, d ~ lam^5; rotor inertia
+# mass x radius^2; rotational drag ~ lam^4, which keeps the spin rate (d/b) m g / K3 of a
+# rotor loss; translational drag ~ frontal area.
+VEHICLE_SCALING = {"m": 3, "L": 1, "Ix": 5, "Iy": 5, "Iz": 5, "b": 4, "d": 5, "J_m": 5,
+                   "K1": 4, "K2": 4, "K3": 4, "K4": 2, "K5": 2, "K6": 2}
+
+
+def scaled_vehicle(paper: dict, mu: float) -> dict:
+    """The paper's vehicle parameters (`paper`, by name) scaled to mass ratio mu."""
+    lam = mu ** (1.0 / 3.0)
+    return {k: paper[k] * lam**e for k, e in VEHICLE_SCALING.items()}
+
+
+def draw_cases(n: int, seed: int, m: float, g: float, tell: bool, window=(10.0, 20.0), after=20.0,
+               vehicle_mass=None, vehicle: dict | None = None) -> list[dict]:
+    """The case table: one dict per case (CASE_FIELDS and the catalogue entry under "entry").
+    `vehicle_mass` (lo, hi): the vehicle scaled from `vehicle` (the controller's parameters by
+    name) to a mass ratio log-uniform over [lo, hi], the same on both FMUs."""
     rng = np.random.Generator(np.random.PCG64(seed))
+    rng_vehicle = np.random.Generator(np.random.PCG64([seed, 1]))
     hover = m * g / 4.0
     cases = []
     for i in range(n):
@@ -87,7 +111,8 @@ def draw_cases(n: int, seed: int, m: float, g: float, tell: bool, window=(10.0, 
         step = STEPS[int(rng.integers(0, len(STEPS)))]
         noise = bool(rng.random() < 0.5)
         flight = list(FLIGHTS)[int(rng.integers(0, len(FLIGHTS)))]
-        f_max = k * hover
+        mu = float(np.exp(rng_vehicle.uniform(*np.log(vehicle_mass)))) if vehicle_mass else 1.0
+        f_max = k * hover * mu
         entry = {
             "name": f"case-{i}",
             "presets": ["physical"] + (["noise"] if noise else []),
@@ -100,9 +125,13 @@ def draw_cases(n: int, seed: int, m: float, g: float, tell: bool, window=(10.0, 
             "step": step,
             "stop": t_fault + after,
         }
+        if vehicle_mass:
+            veh = scaled_vehicle(vehicle, mu)
+            entry["ctrl"] |= veh
+            entry["plant"] |= veh | {"m": veh["m"] * mass_ratio}
         cases.append({"id": i, "rotor": rotor, "t_fault": t_fault, "loss": loss, "f_max": f_max, "f_max_x_hover": k,
                       "motor_tau": tau, "told": int(told), "mass_ratio": mass_ratio, "noise": int(noise),
-                      "step": step, "flight": flight, "entry": entry})
+                      "step": step, "flight": flight, "vehicle_mass": mu, "entry": entry})
     return cases
 
 
@@ -296,7 +325,10 @@ GROUPS = {
     "flight": lambda r: (list(FLIGHTS).index(r["flight"]), f"flight {r['flight']}"),
     "thrust margin": _margin,
     "effective delay": _delay,
+    "vehicle": lambda r: (lambda a, b: (a, f"vehicle mass {b} x the paper's"))(
+        *band(float(r.get("vehicle_mass") or 1.0), VEHICLE_EDGES)),
 }
+VEHICLE_EDGES = [0.0, 0.5, 1.0, 2.0, 3.0, math.inf]
 
 
 def summarise(rows: list[dict]) -> dict:
@@ -310,6 +342,8 @@ def summarise(rows: list[dict]) -> dict:
     out = {"runs": len(rows), "completed": len(ok), "failed_runs": len(rows) - len(ok), "survival": rate(ok),
            "groups": {}}
     for g, key in GROUPS.items():
+        if g == "vehicle" and all(float(r.get("vehicle_mass") or 1.0) == 1.0 for r in ok):
+            continue  # the paper's vehicle only
         by = {}
         for r in ok:
             by.setdefault(key(r), []).append(r)
@@ -419,7 +453,8 @@ def build_id() -> str:
 
 def run_campaign(runs: int, seed: int, out: Path, scheduler: str | None = None, workers: int | None = None,
                  window=(10.0, 20.0), after: float = 20.0, engine: str = "native", tell_motor_tau: str = "auto",
-                 batch: int | None = None, inject_failure: list[int] = (), progress: bool = True) -> dict:
+                 batch: int | None = None, inject_failure: list[int] = (), progress: bool = True,
+                 vehicle_mass=None) -> dict:
     from dask.distributed import Client, LocalCluster, as_completed
 
     out.mkdir(parents=True, exist_ok=True)
@@ -427,16 +462,16 @@ def run_campaign(runs: int, seed: int, out: Path, scheduler: str | None = None, 
     d = controller_defaults(fmu_path("quadftc"))
     tell = d["motor_tau"] if tell_motor_tau == "auto" else tell_motor_tau == "yes"
     meta = {"runs": runs, "seed": seed, "window": list(window), "after": after, "tell_motor_tau": tell,
-            "build": build_id()}
+            "build": build_id()} | ({"vehicle_mass": list(vehicle_mass)} if vehicle_mass else {})
     meta_path = out / "campaign.json"
     if meta_path.exists() and results.exists():
         old = json.loads(meta_path.read_text())
-        keys = ("seed", "window", "after", "tell_motor_tau", "build")
-        if {k: old.get(k) for k in keys} != {k: meta[k] for k in keys}:
+        keys = ("seed", "window", "after", "tell_motor_tau", "build", "vehicle_mass")
+        if {k: old.get(k) for k in keys} != {k: meta.get(k) for k in keys}:
             raise SystemExit(f"{out} holds a campaign with other settings or of other FMUs ({old}, now {meta}); "
                              "use another --out or remove it")
     meta_path.write_text(json.dumps(meta))
-    cases = draw_cases(runs, seed, d["m"], d["g"], tell, window, after)
+    cases = draw_cases(runs, seed, d["m"], d["g"], tell, window, after, vehicle_mass, d["vehicle"])
     for i in inject_failure:  # a testing aid: a mass below the FMU's minimum, which it must reject
         cases[i]["entry"]["plant"]["m"] = 0.0
     done = {int(r["id"]) for r in read_rows(results)}
@@ -508,11 +543,13 @@ def main(argv=None):
     ap.add_argument("--after", type=float, default=20.0, help="seconds flown after the fault")
     ap.add_argument("--tell-motor-tau", choices=["auto", "yes", "no"], default="auto",
                     help="tell the controller the plant's motor lag in half the runs (auto: if quadftc.fmu has motor_tau)")
+    ap.add_argument("--vehicle-mass", type=float, nargs=2, metavar=("LO", "HI"),
+                    help="fly vehicles scaled from the paper's to a mass ratio log-uniform over [LO, HI]")
     ap.add_argument("--inject-failure", type=int, nargs="*", default=[], help="case ids to corrupt (testing aid)")
     a = ap.parse_args(argv)
     t0 = time.time()
     s = run_campaign(a.runs, a.seed, a.out, a.scheduler, a.workers, tuple(a.fault_window), a.after, a.engine,
-                     a.tell_motor_tau, a.batch, a.inject_failure)
+                     a.tell_motor_tau, a.batch, a.inject_failure, vehicle_mass=a.vehicle_mass)
     print(summary_markdown(s))
     print(f"{s['runs']} runs in {a.out} ({time.time() - t0:.0f} s wall clock)")
 
