@@ -178,6 +178,8 @@ pub struct LagFactors {
     pub yaw: f64,
     /// the motor lead's gain (Config::motor_lead)
     pub lead: f64,
+    /// each axis's set-point filter frequency over filter_wn (filter_scale of the vehicle)
+    pub filter: [f64; 3],
 }
 
 impl LagFactors {
@@ -188,6 +190,7 @@ impl LagFactors {
             doubt: f(cfg.motor_tau + LAG_DOUBT),
             yaw: f(cfg.yaw_reaction_time()),
             lead: cfg.motor_lead(),
+            filter: filter_scale(&cfg.vehicle),
         }
     }
 }
@@ -841,7 +844,7 @@ impl Controller {
         let acc_max = self.thrust_available(g) / v.m;
         let sp =
             self.pid.step(&g.pos, &inp.pos, &inp.vel, &r, &dr, &ddr, e[2], v.m, v.g, &v.k_tr, ts, airborne, acc_max);
-        let wn = reference_wn(g.filter_wn, v);
+        let wn = self.lags.filter.map(|f| g.filter_wn * f);
         self.filt[0].step(sp.phi_d, wn[0], ts);
         self.filt[1].step(sp.theta_d, wn[1], ts);
         let psi_ref = match partial {
@@ -1106,8 +1109,8 @@ pub fn delayed_gains(k: &control::AsmcGains, cfg: &Config, yaw: bool) -> control
     k
 }
 
-/// The natural frequency of each axis's set-point filter: `filter_wn` on the paper's vehicle
-/// and on more agile ones; on a less agile vehicle (less angular acceleration per newton of
+/// The natural frequency of each axis's set-point filter over `filter_wn`: 1 on the paper's
+/// vehicle and on more agile ones; on a less agile vehicle (less angular acceleration per newton of
 /// thrust: m L / Ix for roll, m L / Iy for pitch, (d/b) m / Iz for yaw, against the paper
 /// vehicle's) slower by the square root of the ratio, so that a step of the attitude set-point
 /// asks the rotors for the same share of their thrust as on the paper's vehicle (the filter's
@@ -1115,14 +1118,14 @@ pub fn delayed_gains(k: &control::AsmcGains, cfg: &Config, yaw: bool) -> control
 /// scaled alike, 1.3 to 1.6 times its length) were asked for 1.3 to 1.6 times that share at the
 /// circle's start, which an untold motor lag made the diagnosis read as a loss (48 false alarms,
 /// 23 of them lost, in 10,000 runs of `campaign --vehicle-mass 0.25 4`).
-pub fn reference_wn(filter_wn: f64, v: &Vehicle) -> [f64; 3] {
+pub fn filter_scale(v: &Vehicle) -> [f64; 3] {
     let p = Vehicle::default();
     let ratio = [
         (v.m * v.l / v.ix) / (p.m * p.l / p.ix),
         (v.m * v.l / v.iy) / (p.m * p.l / p.iy),
         (v.d_over_b() * v.m / v.iz) / (p.d_over_b() * p.m / p.iz),
     ];
-    ratio.map(|r| if r < 1.0 { filter_wn * r.sqrt() } else { filter_wn })
+    ratio.map(|r| if r < 1.0 { r.sqrt() } else { 1.0 })
 }
 
 /// The angle in [-pi, pi).

@@ -226,41 +226,32 @@ fn the_tilted_spin_lifts_with_the_opposite_rotor_too() {
     }
 }
 
-/// A vehicle other than the paper's on both FMUs: (name, parameters, mass).
+/// A vehicle's parameters by name: mass, arm, inertia (x = y, z), b, d, J_m, rotational and
+/// translational drag.
+#[allow(clippy::too_many_arguments)]
+fn vehicle(
+    m: f64,
+    l: f64,
+    i_xy: f64,
+    i_z: f64,
+    b: f64,
+    d: f64,
+    j_m: f64,
+    k_rot: f64,
+    k_tr: f64,
+) -> Vec<(&'static str, f64)> {
+    let mut v = vec![("m", m), ("L", l), ("Ix", i_xy), ("Iy", i_xy), ("Iz", i_z), ("b", b), ("d", d), ("J_m", j_m)];
+    v.extend(["K1", "K2", "K3"].map(|k| (k, k_rot)));
+    v.extend(["K4", "K5", "K6"].map(|k| (k, k_tr)));
+    v
+}
+
+/// Vehicles other than the paper's, for both FMUs.
 fn vehicles() -> [(&'static str, Vec<(&'static str, f64)>); 2] {
-    let heavy = vec![
-        ("m", 1.5),
-        ("L", 0.25),
-        ("Ix", 0.02),
-        ("Iy", 0.02),
-        ("Iz", 0.035),
-        ("b", 5e-5),
-        ("d", 1.2e-6),
-        ("J_m", 1e-4),
-        ("K1", 0.03),
-        ("K2", 0.03),
-        ("K3", 0.03),
-        ("K4", 0.02),
-        ("K5", 0.02),
-        ("K6", 0.02),
-    ];
-    let small = vec![
-        ("m", 0.3),
-        ("L", 0.12),
-        ("Ix", 0.0015),
-        ("Iy", 0.0015),
-        ("Iz", 0.0028),
-        ("b", 1e-5),
-        ("d", 2.4e-7),
-        ("J_m", 1e-5),
-        ("K1", 0.004),
-        ("K2", 0.004),
-        ("K3", 0.004),
-        ("K4", 0.005),
-        ("K5", 0.005),
-        ("K6", 0.005),
-    ];
-    [("heavy", heavy), ("small", small)]
+    [
+        ("heavy", vehicle(1.5, 0.25, 0.02, 0.035, 5e-5, 1.2e-6, 1e-4, 0.03, 0.02)),
+        ("small", vehicle(0.3, 0.12, 0.0015, 0.0028, 1e-5, 2.4e-7, 1e-5, 0.004, 0.005)),
+    ]
 }
 
 #[test]
@@ -338,7 +329,7 @@ fn a_heavy_vehicle_with_a_lag_not_told_raises_no_false_alarm_at_the_circles_star
     // laws): per newton of thrust it turns 1.59 times slower, and with the set-point filter
     // unscaled the circle's start at 8 s asked the rotors for 1.59 times the paper vehicle's share
     // of their thrust; with a 10 ms lag not told the diagnosis read it as a loss of rotor 1 at
-    // 8.013 s (`reference_wn`).
+    // 8.013 s (`filter_scale`).
     let lam = 4f64.cbrt();
     let paper = [
         ("m", 0.65, 3),
