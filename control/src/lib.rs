@@ -878,32 +878,16 @@ impl Controller {
             let (tau, u_t, rho) = spin::control(s, v, &sp.acc, &rot, &inp.body_rates, &motor, how == Sample::Answered);
             u[0] = u_t;
             u[1 + geo.axis] = tau;
-            let mut f = Vector4::zeros();
-            let extra = self.spin_extra;
-            let mut half = (u_t - 2.0 * extra).max(0.0) / (2.0 + rho);
-            let mut d = tau / (2.0 * v.l);
-            if p.augmented() && p.thrust_limits {
-                if t - self.supervisor.t_switch < g.spin_boost {
-                    // Transition: the pair's thrust at least spin_boost_thrust m g. Faster
-                    // rotor spin-up raises the coupling J_m Omega through which the pair's
-                    // torque turns the roll rate the spinning-down rotors leave, the yaw spin
-                    // builds faster, and the climb offsets the drop; capped in m g so that a
-                    // high F_max does not make it a climb.
-                    half = half.max(g.spin_boost_thrust * v.m * v.g / 2.0 - extra).min(p.f_max);
-                }
-                // Torque before thrust: tilted, the thrust is worth little, and two rotors at
-                // F_max have no torque left. The difference is kept (at most F_max / 2 each
-                // way), the mean moved into [|d|, F_max - |d|].
-                d = d.clamp(-0.5 * p.f_max, 0.5 * p.f_max);
-                half = half.clamp(d.abs(), p.f_max - d.abs());
-            }
-            f[geo.pair.0] = half - d;
-            f[geo.pair.1] = half + d;
-            f[geo.opposite] = rho * half + extra;
-            if extra > 0.0 {
-                f[j] = extra / left_j;
-            }
-            f
+            // Transition: the pair's thrust at least spin_boost_thrust m g. Faster rotor spin-up
+            // raises the coupling J_m Omega through which the pair's torque turns the roll rate
+            // the spinning-down rotors leave, the yaw spin builds faster, and the climb offsets
+            // the drop; capped in m g so that a high F_max does not make it a climb.
+            let boost = t - self.supervisor.t_switch < g.spin_boost;
+            let limits = (p.augmented() && p.thrust_limits).then(|| spin::PairLimits {
+                f_max: p.f_max,
+                floor: boost.then(|| g.spin_boost_thrust * v.m * v.g / 2.0),
+            });
+            spin::thrusts(geo, v.l, tau, u_t, rho, self.spin_extra, left_j, limits)
         } else {
             // --- Section 3.2: ASMC with RBF per axis; yaw given up after eq. (56).
             let inertia = v.inertia();

@@ -399,9 +399,74 @@ pub fn control(
     (tau, u_t.max(0.0), t[5])
 }
 
+/// The pair's limits in the spin mode's split: the largest rotor thrust and, while the
+/// transition's boost lasts, the floor of the pair's mean (`Config::spin_boost_thrust`).
+#[derive(Clone, Copy, Debug)]
+pub struct PairLimits {
+    pub f_max: f64,
+    pub floor: Option<f64>,
+}
+
+/// The rotor thrusts of the spin mode from its torque `tau` about the pair's axis, the
+/// collective `u_t` and the opposite rotor's share `rho` of the pair's mean. `extra` is the
+/// thrust the failed rotor still gives and its opposite matches (`Controller::spin_extra`, no
+/// torque about their axis; the failed rotor's command is it over `left`, its effectiveness).
+/// With `limits` (the augmented design with thrust limits) the torque comes before the thrust:
+/// tilted, the thrust is worth little, and two rotors at F_max have no torque left. The
+/// difference is kept (at most F_max / 2 each way) and the mean moved into [|d|, F_max - |d|].
+#[allow(clippy::too_many_arguments)]
+pub fn thrusts(
+    geo: &Geometry,
+    arm: f64,
+    tau: f64,
+    u_t: f64,
+    rho: f64,
+    extra: f64,
+    left: f64,
+    limits: Option<PairLimits>,
+) -> Vector4<f64> {
+    let mut half = (u_t - 2.0 * extra).max(0.0) / (2.0 + rho);
+    let mut d = tau / (2.0 * arm);
+    if let Some(lim) = limits {
+        if let Some(floor) = lim.floor {
+            half = half.max(floor - extra).min(lim.f_max);
+        }
+        d = d.clamp(-0.5 * lim.f_max, 0.5 * lim.f_max);
+        half = half.clamp(d.abs(), lim.f_max - d.abs());
+    }
+    let mut f = Vector4::zeros();
+    f[geo.pair.0] = half - d;
+    f[geo.pair.1] = half + d;
+    f[geo.opposite] = rho * half + extra;
+    if extra > 0.0 {
+        f[geo.failed] = extra / left;
+    }
+    f
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_split_keeps_the_torque_before_the_thrust_and_matches_what_the_failed_rotor_gives() {
+        let geo = Geometry::new(1); // rotor 2 lost: rotors 1 and 3 carry, rotor 4 opposite
+        let (arm, f_max) = (0.2, 3.5);
+        // Unlimited: the mean and the difference as asked, the opposite at its share.
+        let f = thrusts(&geo, arm, 0.4, 6.0, 0.0, 0.0, 0.0, None);
+        assert_eq!((f[0], f[1], f[2], f[3]), (2.0, 0.0, 4.0, 0.0));
+        // At the limit the difference stays and the mean gives way.
+        let lim = Some(PairLimits { f_max, floor: None });
+        let f = thrusts(&geo, arm, 0.4, 8.0, 0.0, 0.0, 0.0, lim);
+        assert!((f[2] - f[0] - 2.0).abs() < 1e-12 && f[2] == f_max, "{f:?}");
+        // A difference beyond F_max / 2 each way is cut there.
+        let f = thrusts(&geo, arm, 2.0, 4.0, 0.0, 0.0, 0.0, lim);
+        assert_eq!((f[0], f[2]), (0.0, f_max));
+        // The boost's floor lifts the mean, and the failed rotor with its opposite matched.
+        let boost = Some(PairLimits { f_max, floor: Some(3.0) });
+        let f = thrusts(&geo, arm, 0.0, 1.0, 0.0, 0.5, 0.5, boost);
+        assert_eq!((f[0], f[2], f[3], f[1]), (2.5, 2.5, 0.5, 1.0));
+    }
 
     #[test]
     fn the_spinning_hover_is_stabilised_at_every_scheduled_rate() {
