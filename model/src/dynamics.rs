@@ -1,9 +1,11 @@
 //! The known terms of the angular equations of eq. (1): gyroscopic coupling, the rotors'
 //! gyroscopic term J_m Omega and the rotational drag, divided by the inertias. The plant
 //! integrates them (its paper model); the controller's observer (delta of eq. 4) and attitude
-//! control (xi of eq. 46) compensate them.
+//! control (xi of eq. 46) compensate them. Beside them the rigid body's equations of motion and
+//! the RK4 step: the plant integrates them, and the controller's planned transition
+//! (control::plan) predicts with the same ones.
 
-use nalgebra::Vector3;
+use nalgebra::{Quaternion, SVector, UnitQuaternion, Vector3, Vector4};
 
 use crate::Vehicle;
 
@@ -26,4 +28,43 @@ pub fn known_accelerations(v: &Vehicle, de: &Vector3<f64>, omega: f64) -> Vector
 /// The translational drag of eq. (1) as an acceleration, -K v / m.
 pub fn drag_acceleration(v: &Vehicle, vel: &Vector3<f64>) -> Vector3<f64> {
     -vel.component_mul(&v.k_tr) / v.m
+}
+
+/// One classical Runge-Kutta step of length `h` of x' = f(x) (the plant's integrator, and the
+/// controller's prediction of it).
+pub fn rk4<const N: usize>(
+    f: impl Fn(&SVector<f64, N>) -> SVector<f64, N>,
+    x: &SVector<f64, N>,
+    h: f64,
+) -> SVector<f64, N> {
+    let k1 = f(x);
+    let k2 = f(&(x + k1 * (h / 2.0)));
+    let k3 = f(&(x + k2 * (h / 2.0)));
+    let k4 = f(&(x + k3 * h));
+    x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
+}
+
+/// Rigid body: world-frame translation with the drag of eq. (1); body-frame rotation
+/// I w' = tau - w x (I w + J_m Omega e3) - K_rot w; q' = q (0, w) / 2.
+pub fn rigid_body_rhs(v: &Vehicle, u: &Vector4<f64>, om: f64, s: &SVector<f64, 13>) -> SVector<f64, 13> {
+    let q = Quaternion::new(s[6], s[7], s[8], s[9]);
+    let w = Vector3::new(s[10], s[11], s[12]);
+    let vel = Vector3::new(s[3], s[4], s[5]);
+    // Thrust axis R e3 from the (not exactly unit inside RK4 stages) quaternion, normalised.
+    let uq = UnitQuaternion::from_quaternion(q);
+    let acc = (uq * Vector3::z()) * (u[0] / v.m) + drag_acceleration(v, &vel) - Vector3::z() * v.g;
+    let inertia = v.inertia();
+    let h = inertia.component_mul(&w) + Vector3::z() * (v.j_m * om);
+    let tau = Vector3::new(u[1], u[2], u[3]);
+    let dw = (tau - w.cross(&h) - v.k_rot.component_mul(&w)).component_div(&inertia);
+    let dq = q * Quaternion::new(0.0, w[0], w[1], w[2]) * 0.5;
+    let mut d = SVector::<f64, 13>::zeros();
+    d.fixed_rows_mut::<3>(0).copy_from(&vel);
+    d.fixed_rows_mut::<3>(3).copy_from(&acc);
+    d[6] = dq.w;
+    d[7] = dq.i;
+    d[8] = dq.j;
+    d[9] = dq.k;
+    d.fixed_rows_mut::<3>(10).copy_from(&dw);
+    d
 }

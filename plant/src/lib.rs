@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 
 pub use rotors::Rotors;
 
-use quad_model::dynamics::{angular_accelerations, drag_acceleration};
+use quad_model::dynamics::{angular_accelerations, rigid_body_rhs, rk4};
 use quad_model::kinematics::{body_from_euler_rates, euler_rates_from_body, rotation_zyx};
 use quad_model::mixer::wrench;
 pub use quad_model::Vehicle;
@@ -134,7 +134,7 @@ impl Dynamics {
         match self {
             Dynamics::Paper(x) => *x = rk4(|s| paper_rhs(v, &u, om, s), x, h),
             Dynamics::RigidBody(x, psi_c) => {
-                *x = rk4(|s| rigid_rhs(v, &u, om, s), x, h);
+                *x = rk4(|s| rigid_body_rhs(v, &u, om, s), x, h);
                 let n = (x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9]).sqrt();
                 for i in 6..10 {
                     x[i] /= n;
@@ -170,18 +170,6 @@ impl Dynamics {
     }
 }
 
-fn rk4<const N: usize>(
-    f: impl Fn(&SVector<f64, N>) -> SVector<f64, N>,
-    x: &SVector<f64, N>,
-    h: f64,
-) -> SVector<f64, N> {
-    let k1 = f(x);
-    let k2 = f(&(x + k1 * (h / 2.0)));
-    let k3 = f(&(x + k2 * (h / 2.0)));
-    let k4 = f(&(x + k3 * h));
-    x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
-}
-
 /// Eq. (1) with the restored signs of docs/equations.md (including the corrected y equation).
 fn paper_rhs(v: &Vehicle, u: &Vector4<f64>, om: f64, s: &SVector<f64, 12>) -> SVector<f64, 12> {
     let (phi, theta, psi) = (s[3], s[4], s[5]);
@@ -202,31 +190,6 @@ fn paper_rhs(v: &Vehicle, u: &Vector4<f64>, om: f64, s: &SVector<f64, 12>) -> SV
     d[8] = -v.g + (ut * cp * ct - v.k_tr[2] * s[8]) / v.m;
     let dd = angular_accelerations(v, &Vector3::new(dphi, dtheta, dpsi), om, &Vector3::new(u[1], u[2], u[3]));
     d.fixed_rows_mut::<3>(9).copy_from(&dd);
-    d
-}
-
-/// Rigid body: world-frame translation with the drag of eq. (1); body-frame rotation
-/// I w' = tau - w x (I w + J_m Omega e3) - K_rot w; q' = q (0, w) / 2.
-fn rigid_rhs(v: &Vehicle, u: &Vector4<f64>, om: f64, s: &SVector<f64, 13>) -> SVector<f64, 13> {
-    let q = Quaternion::new(s[6], s[7], s[8], s[9]);
-    let w = Vector3::new(s[10], s[11], s[12]);
-    let vel = Vector3::new(s[3], s[4], s[5]);
-    // Thrust axis R e3 from the (not exactly unit inside RK4 stages) quaternion, normalised.
-    let uq = UnitQuaternion::from_quaternion(q);
-    let acc = (uq * Vector3::z()) * (u[0] / v.m) + drag_acceleration(v, &vel) - Vector3::z() * v.g;
-    let inertia = v.inertia();
-    let h = inertia.component_mul(&w) + Vector3::z() * (v.j_m * om);
-    let tau = Vector3::new(u[1], u[2], u[3]);
-    let dw = (tau - w.cross(&h) - v.k_rot.component_mul(&w)).component_div(&inertia);
-    let dq = q * Quaternion::new(0.0, w[0], w[1], w[2]) * 0.5;
-    let mut d = SVector::<f64, 13>::zeros();
-    d.fixed_rows_mut::<3>(0).copy_from(&vel);
-    d.fixed_rows_mut::<3>(3).copy_from(&acc);
-    d[6] = dq.w;
-    d[7] = dq.i;
-    d[8] = dq.j;
-    d[9] = dq.k;
-    d.fixed_rows_mut::<3>(10).copy_from(&dw);
     d
 }
 
