@@ -8,7 +8,7 @@ import pytest
 
 from quadftc_sim.catalog import Catalog
 from quadftc_sim.native import load_trace, run_batch
-from quadftc_sim.transition import fly, optimise, problem, replay, substep, tilt, vehicle
+from quadftc_sim.transition import fly, optimise, problem, replay, save_flights, substep, tilt, vehicle
 
 HOVER = 0.65 * 9.81 / 4
 
@@ -40,17 +40,24 @@ def test_the_model_is_the_plant(flown, name):
     assert replay(P) < 1e-3, "the controller's commands flown on the model give the native altitude"
 
 
-def test_the_optimum_beats_the_transition_it_starts_from(flown):
+def test_the_optimum_beats_the_transition_it_starts_from(flown, tmp_path):
     spec, trace, v = flown["long_steps_total"]
     P = problem(spec, trace, v, horizon=0.6)
     phi = substep(P)
-    ctrl = float(np.max(P.x0[2] - fly(P, phi, P.held)[:, 2]))
+    flight = fly(P, phi, P.held)
+    ctrl = float(np.max(P.x0[2] - flight[:, 2]))
     r = optimise(P, phi, P.held, recovered=False, exact=True)
     assert r["converged"], r["status"]
     assert r["drop"] < ctrl - 1e-3, (r["drop"], ctrl)
     assert np.all(r["commands"] >= -1e-9) and np.all(r["commands"] <= P.v["F_max"] + 1e-9)
     assert np.array_equal(r["commands"][0], P.held[0]), "the first step's command is decided before the fault shows"
     assert np.max(P.x0[2] - r["states"][:, 2]) == pytest.approx(r["drop"], abs=1e-12)
+    # What --save writes: both transitions, step by step, as flown.
+    save_flights(tmp_path / "f.npz", P, flight, {"relaxed": r})
+    f = np.load(tmp_path / "f.npz")
+    assert f["controller_states"].shape == (P.steps * P.n_sub + 1, 17) and float(f["step"]) == P.h
+    assert np.array_equal(f["controller_commands"], P.held) and np.array_equal(f["relaxed_commands"], r["commands"])
+    assert np.max(P.x0[2] - f["relaxed_states"][:, 2]) == pytest.approx(r["drop"], abs=1e-12)
 
 
 def test_a_recovered_optimum_ends_recovered(flown):

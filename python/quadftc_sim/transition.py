@@ -242,10 +242,11 @@ def optimise(P: Problem, phi, start: np.ndarray, recovered: bool, max_iter: int 
             "drop": float(np.max(z0 - Xo[:, 2])), "commands": Uo, "states": Xo}
 
 
-def study(P: Problem) -> dict:
+def study(P: Problem, save: Path | None = None) -> dict:
     """The relaxed and the recovered optimum from the controller's flight (polished with the exact
     Hessian where the limited-memory one did not converge); the relaxed one again from the
-    recovered answer if that is lower (a recovered flight is a relaxed one too)."""
+    recovered answer if that is lower (a recovered flight is a relaxed one too). With `save`, the
+    flights are written to save/<case>.npz (`save_flights`)."""
     phi = substep(P)
     t0 = time.time()
     out = {"name": P.name, "margin": P.margin, "loss": P.loss, "step": P.h, "motor_tau": P.v["motor_tau"],
@@ -275,7 +276,18 @@ def study(P: Problem) -> dict:
                      "opposite_mean": float(np.mean(r["commands"][1:, opp]) / P.v["F_max"]),
                      "max_tilt": float(np.max(tilt(r["states"])))}
     out["seconds"] = round(time.time() - t0, 1)
+    if save is not None:
+        save_flights(save / f"{P.name}.npz", P, fly(P, phi, P.held), res)
     return out
+
+
+def save_flights(path: Path, P: Problem, controller: np.ndarray, res: dict) -> None:
+    """The controller's commands and the optimum's, one row per communication step, and their
+    flights on the model, one row per sub-step (columns as Problem.x0: position, velocity,
+    quaternion w x y z, body rates, lagged thrusts), for comparing the transitions step by step."""
+    np.savez(path, step=P.h, n_sub=P.n_sub, failed=P.failed, f_max=P.v["F_max"], motor_tau=P.v["motor_tau"],
+             controller_commands=P.held, controller_states=controller,
+             **{f"{k}_{w}": r[w] for k, r in res.items() for w in ("commands", "states")})
 
 
 def tilted_spin(v: dict, rho: float, m: float | None = None) -> dict:
@@ -353,6 +365,7 @@ def main(argv=None) -> int:
     ap.add_argument("--substep", type=float, default=SUBSTEP,
                     help="the model's sub-step at most (s; the plant's by default, 2e-3 halves the work)")
     ap.add_argument("--json", type=Path, help="write the rows here")
+    ap.add_argument("--save", type=Path, help="write each case's flights (controller and optima) to DIR/<case>.npz")
     ap.add_argument("--tilted-spin", action="store_true",
                     help="print the spinning hover's pair thrust against the opposite rotor's share, and stop")
     a = ap.parse_args(argv)
@@ -375,7 +388,9 @@ def main(argv=None) -> int:
         for e in entries:
             spec = cat.resolve(e)
             band = spec.windows["lost_band"]
-            r = study(problem(spec, load_trace(Path(d) / f"{e['name']}.npy"), v, a.horizon, a.substep))
+            if a.save:
+                a.save.mkdir(parents=True, exist_ok=True)
+            r = study(problem(spec, load_trace(Path(d) / f"{e['name']}.npy"), v, a.horizon, a.substep), a.save)
             print(json.dumps(r), file=sys.stderr, flush=True)
             rows.append(r)
     if a.json:
