@@ -5,7 +5,9 @@ import sys
 from pathlib import Path
 
 root = Path(sys.argv[1] if len(sys.argv) > 1 else "target/criterion")
-TARGETS = {"controller_tick": 1e-6, "plant_step_1ms": 1e-6, "scenario1_native": 0.2}
+TARGETS = {"controller_tick": 1e-6, "plant_step_1ms": 1e-6, "scenario1_native": 0.2,
+           # a planned tick of the transition (control::plan) has to fit in the tick period Ts
+           "controller_tick/mode2_spin_planned": 1e-3}
 rows = []
 for est in sorted(root.glob("*/*/new/estimates.json")):
     group, name = est.parts[-4], est.parts[-3]
@@ -16,8 +18,8 @@ print(f"CPU: {cpu}\n")
 print("| benchmark | median | target | ratio to the FMI floor |")
 print("|---|---|---|---|")
 for g, n, t in rows:
-    unit = f"{t * 1e3:.1f} ms" if t > 1e-3 else f"{t * 1e9:.0f} ns"
-    target = TARGETS.get(g)
-    tgt = "-" if target is None else (f"<= {target * 1e3:.0f} ms" if target > 1e-3 else f"<= {target * 1e9:.0f} ns") + (" met" if t <= target else " **missed**")
+    unit = f"{t * 1e3:.1f} ms" if t > 1e-3 else f"{t * 1e6:.0f} us" if t > 1e-5 else f"{t * 1e9:.0f} ns"
+    target = TARGETS.get(f"{g}/{n}", TARGETS.get(g))
+    tgt = "-" if target is None else (f"<= {target * 1e3:.0f} ms" if target >= 1e-3 else f"<= {target * 1e9:.0f} ns") + (" met" if t <= target else " **missed**")
     ratio = f"{t / floor:.1f}x" if floor and g == "fmi2DoStep_abi" else "-"
     print(f"| {g}/{n} | {unit} | {tgt} | {ratio} |")

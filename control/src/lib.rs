@@ -51,6 +51,13 @@ pub struct Config {
     pub opposite_fraction: f64,
     /// spin mode: the largest tilt of the spin axis in the body the opposite rotor may ask for [rad]
     pub opposite_tilt_max: f64,
+    /// spin mode with limits: how long after the switch the transition is planned (control::plan)
+    /// [s]; 0: the law alone
+    pub plan_window: f64,
+    /// the planned transition's prediction horizon [s]
+    pub plan_horizon: f64,
+    /// the transition is planned below this thrust margin, 2 F_max over the plant's weight
+    pub plan_margin: f64,
     /// after a handled failure, descend at `Gains::land_rate` and touch down
     pub land_after_fault: bool,
     /// Most ticks one `advance` may run (the bound on the work of one communication step)
@@ -82,6 +89,14 @@ impl Config {
     /// Whether the spin mode uses the design augmented with the motors and the step delay.
     pub fn augmented(&self) -> bool {
         self.design_lag() > 0.0 || self.delayed()
+    }
+
+    /// Whether the spin mode's transition may be planned (control::plan): physical rotors, a lag
+    /// told (the prediction is only as good as its model: with the 10 ms design lag standing in
+    /// for a lag not told, plant lags of 30 to 50 ms sank deeper than with the law alone), a
+    /// window.
+    pub fn plans(&self) -> bool {
+        self.ftc == FtcMode::Spin && self.thrust_limits && self.motor_tau > 0.0 && self.plan_window > 0.0
     }
 
     /// The rotor lag the spin-mode LQR is designed for: motor_tau, or, told none with physical
@@ -373,6 +388,10 @@ pub struct Controller {
     pub out: Outputs,
     /// the lags' factors (LagFactors::new of the configuration)
     pub lags: LagFactors,
+    /// the plant's mass as the altitude loop's integral gave it at the switch to the spin mode
+    pub mass_at_switch: Option<f64>,
+    /// the planned transition's last choice: the scale of the law's torque (control::plan)
+    pub plan_scale: Option<f64>,
 }
 
 impl Controller {
@@ -418,6 +437,8 @@ impl Controller {
             landing: None,
             out: Outputs::default(),
             lags: LagFactors::new(&cfg),
+            mass_at_switch: None,
+            plan_scale: None,
         };
         c.tick(g, inp, Sample::Answered);
         c.answered = true;
@@ -455,6 +476,17 @@ impl Controller {
             let (w, r_min) = if cfg.augmented() { cfg.spin_aug_design() } else { (cfg.spin, spin::R_MIN) };
             let comm = if cfg.delayed() { cfg.comm_step } else { 0.0 };
             let lag = cfg.design_lag();
+            let plan = [cfg.plan_window, cfg.plan_horizon, cfg.plan_margin];
+            if !plan.iter().all(|x| x.is_finite() && *x >= 0.0) || cfg.plan_horizon > control::plan::HORIZON_MAX {
+                return Err(format!(
+                    "plan_window = {}, plan_horizon = {} and plan_margin = {} must be finite and non-negative, \
+                     plan_horizon at most {} s",
+                    cfg.plan_window,
+                    cfg.plan_horizon,
+                    cfg.plan_margin,
+                    control::plan::HORIZON_MAX
+                ));
+            }
             if !(cfg.opposite_fraction.is_finite() && cfg.opposite_tilt_max.is_finite()) {
                 return Err(format!(
                     "opposite_fraction = {} and opposite_tilt_max = {} must be finite",
@@ -585,6 +617,17 @@ impl Controller {
             || !(0.0..=self.cfg.f_max).contains(&self.spin_extra)
         {
             return Err("a state of the motor model, the step estimate or the four-rotor mode is not finite".into());
+        }
+        if let Some(k) = self.plan_scale {
+            if !control::plan::TORQUE_SCALES.contains(&k) {
+                return Err(format!("the planned transition's torque scale {k} is not one of its candidates"));
+            }
+        }
+        if let Some(m) = self.mass_at_switch {
+            let v = &self.cfg.vehicle;
+            if !(0.5 * v.m..=2.0 * v.m).contains(&m) {
+                return Err(format!("the plant's mass at the switch, {m} kg, is not within 0.5 to 2 times m"));
+            }
         }
         if !(0..=2).contains(&o.ftc_state) {
             return Err(format!("ftc_state {} is not 0..2", o.ftc_state));
@@ -936,6 +979,55 @@ impl Controller {
                 }
                 (None, None) => self.alloc.healthy(&u),
             }
+        };
+        // --- The transition planned by rollout (control::plan): at a low thrust margin, for
+        // plan_window after the switch, the least predicted altitude error among the law's
+        // command and the same with its torque scaled.
+        let raw = match reconf {
+            Some(j) if spin_mode && how == Sample::Answered && self.spin_extra == 0.0 => {
+                let since = t - self.supervisor.t_switch;
+                // The plant's mass as the altitude loop's integral had found it at the switch
+                // (before the sink winds it up): the margin the prediction flies with.
+                let hover = (v.g + g.pos.ki[2] * self.pid.int_e[2]).clamp(0.5 * v.g, 2.0 * v.g);
+                let mass = *self.mass_at_switch.get_or_insert(v.m * hover / v.g);
+                // The command is held over the communication step: the told one, or the last
+                // step's length if longer (a master may not tell it).
+                let hold = p.comm_step.max(self.last_step_ticks as f64 * ts).max(ts);
+                let low_margin = 2.0 * p.f_max < p.plan_margin * mass * v.g;
+                if p.plans() && since < p.plan_window && low_margin && hold <= control::plan::HOLD_MAX {
+                    let ro = control::plan::Rollout {
+                        v,
+                        mass,
+                        s: &self.spin[j],
+                        f_max: p.f_max,
+                        motor_tau: p.motor_tau,
+                        reaction: p.rotor_reaction,
+                        acc: sp.acc,
+                        kp: g.pos.kp,
+                        kd: g.pos.kd,
+                        z_ref: r[2],
+                        boost: Some((g.spin_boost_thrust * v.m * v.g / 2.0, g.spin_boost - since)),
+                        hold,
+                        block: control::plan::BLOCK.max(hold),
+                        horizon: p.plan_horizon,
+                    };
+                    let mut law = raw.map(|x| x.clamp(0.0, p.f_max));
+                    law[j] = 0.0;
+                    // At steps shorter than the prediction's, the choice is made every
+                    // PREDICT_STEP and its torque scale kept in between (a fifth of the work at
+                    // 1 ms steps).
+                    let every = (control::plan::PREDICT_STEP / hold).round().max(1.0) as u64;
+                    let tick_in = (since / ts).round() as u64;
+                    if tick_in.is_multiple_of(every) || self.plan_scale.is_none() {
+                        let st = control::plan::Predicted::new(&inp.pos, &inp.vel, &e, &inp.body_rates, &self.f_prod);
+                        self.plan_scale = Some(ro.best(&st, &law, (2.0 * p.f_max / mass - v.g).max(0.01 * v.g)));
+                    }
+                    ro.scaled(&law, self.plan_scale.unwrap_or(1.0))
+                } else {
+                    raw
+                }
+            }
+            _ => raw,
         };
         let raw = if touched_down { Vector4::zeros() } else { raw };
         let limit = |f: &Vector4<f64>| if p.thrust_limits { f.map(|x| x.clamp(0.0, p.f_max)) } else { *f };

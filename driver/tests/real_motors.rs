@@ -361,3 +361,66 @@ fn a_heavy_vehicle_with_a_lag_not_told_raises_no_false_alarm_at_the_circles_star
     assert!(!m.lost && m.stable, "{m:?}");
     in_limits(&e, &m);
 }
+
+/// A total loss of `rotor` in hover at a thrust margin of 1.06 (F_max 1.06 x half the weight
+/// of a plant 8 % heavier than the controller's model), a 35 ms lag told, at `step`.
+fn low_margin(rotor: usize, step: f64, plan_window: f64) -> Experiment {
+    let mut e = Experiment::new(
+        &format!("low_margin_r{rotor}_step{step}_plan{plan_window}"),
+        Setting::Physical,
+        Kind::Scenario1 { rotor, t_fault: 14.0, loss: 1.0 },
+    );
+    let m = 0.7;
+    e.f_max = 1.06 * m * 9.81 / 2.0;
+    e.step = step;
+    for (side, name, x) in [
+        (Side::Plant, "m", m),
+        (Side::Plant, "motor_tau", 0.035),
+        (Side::Controller, "motor_tau", 0.035),
+        (Side::Controller, "comm_step", step),
+        (Side::Controller, "plan_window", plan_window),
+    ] {
+        e.extra.push((side, name, Value::Real(x)));
+    }
+    e
+}
+
+#[test]
+fn at_a_low_thrust_margin_the_planned_transition_flies_what_the_law_alone_loses() {
+    // The law's LQR spends the pair's thrust on torque while the spin that makes it effective
+    // builds; the rollout (control::plan) gives it where the prediction says it pays.
+    for rotor in 1..=4 {
+        let (_, law) = run(&low_margin(rotor, 0.01, 0.0));
+        let e = low_margin(rotor, 0.01, 1.0);
+        let (_, plan) = run(&e);
+        let n = &e.name;
+        assert!(law.lost && law.max_alt_drop > 0.5, "{n}: the law alone sinks {} m", law.max_alt_drop);
+        assert!(!plan.lost && plan.max_alt_drop < 0.45, "{n}: planned, the drop is {} m", plan.max_alt_drop);
+        assert_eq!(plan.detected_rotor, rotor as i32);
+        in_limits(&e, &plan);
+    }
+    // At 20 ms steps the plan holds the command over the step it is applied for.
+    let (_, law) = run(&low_margin(2, 0.02, 0.0));
+    let (_, plan) = run(&low_margin(2, 0.02, 1.0));
+    assert!(
+        plan.max_alt_drop < law.max_alt_drop - 0.08,
+        "20 ms: {} m against {} m",
+        plan.max_alt_drop,
+        law.max_alt_drop
+    );
+}
+
+#[test]
+fn above_the_plan_margin_the_spin_mode_is_the_law_bit_for_bit() {
+    // F_max 3 x hover (a margin of 1.5 after a total loss): no plan, the same commands.
+    let fly = |window: f64| {
+        let mut e = total(2, 0.02, 0.02);
+        e.f_max = 3.0 * HOVER;
+        e.extra.push((Side::Controller, "plan_window", Value::Real(window)));
+        run(&e).0
+    };
+    let (a, b) = (fly(1.0), fly(0.0));
+    for c in ["F_cmd_1", "F_cmd_2", "F_cmd_3", "F_cmd_4", "z"] {
+        assert!(a.col(c).iter().zip(b.col(c)).all(|(x, y)| x.to_bits() == y.to_bits()), "{c} differs");
+    }
+}

@@ -3,6 +3,7 @@
 
 pub mod asmc;
 pub mod filter;
+pub mod plan;
 pub mod position;
 
 pub use asmc::{Asmc, AsmcGains};

@@ -1,9 +1,10 @@
-//! The cost of one controller tick (healthy, and reconfigured in each ftc_mode) and of one 1 ms
+//! The cost of one controller tick (healthy, reconfigured in each ftc_mode, and a planned tick of
+//! the spin mode's transition) and of one 1 ms
 //! plant step (each model), without the FMI layer. Run with `cargo xtask bench`.
 
 use std::hint::black_box;
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use fmi2_cs::{Model, Store};
 use nalgebra::Vector4;
 use quad_control::supervisor::FtcMode;
@@ -13,7 +14,12 @@ use quad_plant::ModelKind;
 use quadftc::{config, gains, inputs, QuadFtc, V};
 
 fn controller(ftc_mode: i32, failed: Option<usize>) -> (Controller, Gains, Inputs) {
+    controller_with(ftc_mode, failed, |_| {})
+}
+
+fn controller_with(ftc_mode: i32, failed: Option<usize>, set: impl Fn(&mut Store)) -> (Controller, Gains, Inputs) {
     let mut io = Store::from_starts(QuadFtc::variables());
+    set(&mut io);
     io.set_integer(V::FtcModeP, ftc_mode);
     io.set_real(V::Z, 1.0);
     io.set_real(V::ZRef, 1.0);
@@ -24,8 +30,11 @@ fn controller(ftc_mode: i32, failed: Option<usize>) -> (Controller, Gains, Input
     if let Some(j) = failed {
         c.supervisor.on_flag(j, FtcMode::from_int(ftc_mode), 0.0);
     }
-    let held = c.out.f_cmd;
-    c.advance(|| g, &inp, 0.1, &held, |_, _| {}).unwrap();
+    // 0.1 s in 1 ms communication steps (the planned transition runs at steps up to 50 ms)
+    for _ in 0..100 {
+        let held = c.out.f_cmd;
+        c.advance(|| g, &inp, 1e-3, &held, |_, _| {}).unwrap();
+    }
     (c, g, inp)
 }
 
@@ -37,6 +46,20 @@ fn bench_tick(cr: &mut Criterion) {
         let (mut c, gains, inp) = controller(mode, failed);
         g.bench_function(name, |b| b.iter(|| black_box(c.tick(black_box(&gains), black_box(&inp), Sample::Held))));
     }
+    // The first tick of the spin mode at a thrust margin of 1.06 with a 35 ms lag told: the
+    // transition is planned (control::plan, four candidates flown 0.8 s ahead). Each iteration
+    // ticks a fresh copy, so that every one is inside the plan's window.
+    let (c0, gains, inp) = controller_with(2, Some(1), |io| {
+        io.set_real(V::FMax, 1.06 * 0.65 * 9.81 / 2.0);
+        io.set_real(V::MotorTau, 0.035);
+    });
+    g.bench_function("mode2_spin_planned", |b| {
+        b.iter_batched_ref(
+            || c0.clone(),
+            |c| black_box(c.tick(black_box(&gains), black_box(&inp), Sample::Answered)),
+            BatchSize::SmallInput,
+        )
+    });
     g.finish();
 }
 

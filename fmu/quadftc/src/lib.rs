@@ -489,6 +489,29 @@ variable_table! { V, OWN;
         0.1,
         "ftc_mode 2: largest tilt of the spin axis in the body that the opposite rotor's share may ask for"
     ).min(0.0).max(1.0),
+    PlanWindow = Variable::parameter(
+        "plan_window",
+        PlanWindow,
+        "s",
+        1.0,
+        "ftc_mode 2 with limits and motor_tau told: how long after the switch the transition is planned by \
+         rollout at a low thrust margin (0: the spin-mode law alone)"
+    ).min(0.0),
+    PlanHorizon = Variable::parameter(
+        "plan_horizon",
+        PlanHorizon,
+        "s",
+        0.8,
+        "Planned transition: the prediction horizon"
+    ).min(0.0).max(2.0),
+    PlanMargin = Variable::parameter(
+        "plan_margin",
+        PlanMargin,
+        "1",
+        1.3,
+        "Planned transition: only below this thrust margin, 2 F_max over the plant's weight as the altitude \
+         loop found it"
+    ).min(0.0),
 }
 
 static TABLE: [Variable; V::COUNT + 15] = with_vehicle(OWN);
@@ -548,6 +571,9 @@ pub fn config(io: &Store) -> Config {
         },
         opposite_fraction: io.real(V::OppositeFraction),
         opposite_tilt_max: io.real(V::OppositeTiltMax),
+        plan_window: io.real(V::PlanWindow),
+        plan_horizon: io.real(V::PlanHorizon),
+        plan_margin: io.real(V::PlanMargin),
         land_after_fault: io.boolean(V::LandAfterFault),
         max_step_ticks: io.integer(V::MaxStepTicks).max(1) as u64,
         motor_tau: io.real(V::MotorTau),

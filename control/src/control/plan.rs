@@ -1,0 +1,281 @@
+//! The spin mode's transition, planned by rollout (docs/ftc_real_motors.md, section 11).
+//!
+//! At a low thrust margin the first tenths of a second after a total loss decide the run: the
+//! torque the pair gives costs thrust the margin does not have, and it is worth most once the
+//! yaw spin has built (section 10: the optimum keeps the pair at F_max and gives one timed
+//! pulse, where the LQR spreads its torque). At each communication point of the transition a
+//! few candidate commands for the next block (the law's, and the same with its torque scaled)
+//! are each flown on the vehicle's model followed by the spin-mode law and the position loop's
+//! feedback over a horizon; the one with the least predicted altitude error is applied. The model
+//! is the plant's rigid body (quad_model::dynamics, the plant's own equations), the rotors' lag
+//! as the controller models it and their reaction torque, with the plant's mass as the altitude
+//! loop's integral had found it before the loss. With the law's command a candidate, the plan is
+//! on the model never worse than the law (a rollout of it). Everything is fixed-size: no
+//! allocation, and the same bits for the same inputs.
+
+use nalgebra::{Quaternion, SVector, UnitQuaternion, Vector3, Vector4};
+
+use quad_model::dynamics::{rigid_body_rhs, rk4};
+use quad_model::mixer::wrench;
+use quad_model::motor::lag_towards;
+use quad_model::Vehicle;
+
+use super::spin::{self, PairLimits, Schedule};
+
+/// The candidates scale the law's torque about the pair's axis by these factors over the block;
+/// what a smaller torque frees goes to the thrust (1 is the law's command).
+pub const TORQUE_SCALES: [f64; 4] = [1.0, 0.0, 0.5, 2.0];
+/// The model's longest sub-step [s] (RK4; the spin's 13 rad/s turn 0.065 rad in it).
+pub const PREDICT_STEP: f64 = 0.005;
+/// How long a candidate is held in the prediction before the law takes over [s], at least the
+/// communication step (re-decided at every point: only the first step of it is flown).
+pub const BLOCK: f64 = 0.02;
+/// The longest communication step the transition is planned at [s] (the spin mode is flown up
+/// to 50 ms steps; the work of a plan grows with the step's sub-steps).
+pub const HOLD_MAX: f64 = 0.05;
+/// The longest prediction horizon (bounds the work of a tick: 4 candidates of 400 sub-steps).
+pub const HORIZON_MAX: f64 = 2.0;
+
+/// What the prediction needs of the controller at this point.
+#[derive(Clone, Copy, Debug)]
+pub struct Rollout<'a> {
+    pub v: &'a Vehicle,
+    /// the plant's mass as the altitude loop's integral found it before the loss [kg]
+    pub mass: f64,
+    pub s: &'a Schedule,
+    pub f_max: f64,
+    /// the rotors' lag as the controller models it [s] (0: none)
+    pub motor_tau: f64,
+    pub reaction: bool,
+    /// the position loop's acceleration with gravity (world) at this point, and its
+    /// proportional and derivative gains: in the prediction it changes with the predicted
+    /// position and velocity as the loop's would (its integral held)
+    pub acc: Vector3<f64>,
+    pub kp: Vector3<f64>,
+    pub kd: Vector3<f64>,
+    /// the altitude reference [m], held over the horizon
+    pub z_ref: f64,
+    /// the pair's mean floor of the transition's boost [N] and how long it still lasts [s]
+    pub boost: Option<(f64, f64)>,
+    /// how long the plant holds a command [s] (the communication step); the law decides in the
+    /// prediction every max(hold, PREDICT_STEP), and the plan runs only where the command
+    /// answers its own measurement
+    pub hold: f64,
+    /// how long a candidate is held before the law takes over [s]
+    pub block: f64,
+    pub horizon: f64,
+}
+
+/// The predicted vehicle: rigid-body state (position, velocity, quaternion w x y z, body rates)
+/// and the rotors' lagged thrusts (before the loss).
+#[derive(Clone, Copy, Debug)]
+pub struct Predicted {
+    pub x: SVector<f64, 13>,
+    pub lag: Vector4<f64>,
+}
+
+impl Predicted {
+    pub fn new(
+        pos: &Vector3<f64>,
+        vel: &Vector3<f64>,
+        euler: &Vector3<f64>,
+        rates: &Vector3<f64>,
+        lag: &Vector4<f64>,
+    ) -> Self {
+        let q = UnitQuaternion::from_euler_angles(euler[0], euler[1], euler[2]);
+        let mut x = SVector::<f64, 13>::zeros();
+        x.fixed_rows_mut::<3>(0).copy_from(pos);
+        x.fixed_rows_mut::<3>(3).copy_from(vel);
+        x[6] = q.w;
+        x[7] = q.i;
+        x[8] = q.j;
+        x[9] = q.k;
+        x.fixed_rows_mut::<3>(10).copy_from(rates);
+        Predicted { x, lag: *lag }
+    }
+
+    fn rotation(&self) -> nalgebra::Matrix3<f64> {
+        let q = UnitQuaternion::new_normalize(Quaternion::new(self.x[6], self.x[7], self.x[8], self.x[9]));
+        *q.to_rotation_matrix().matrix()
+    }
+}
+
+impl Rollout<'_> {
+    fn failed(&self) -> usize {
+        self.s.geometry.failed
+    }
+
+    /// The spin-mode law at a predicted state, with `held` the command the plant holds and
+    /// `start` the state the prediction started from.
+    pub fn law(&self, st: &Predicted, start: &Predicted, held: &Vector4<f64>, elapsed: f64) -> Vector4<f64> {
+        let geo = &self.s.geometry;
+        let j = self.failed();
+        let mut fp = st.lag;
+        fp[j] = 0.0;
+        let mut fa = *held;
+        fa[j] = 0.0;
+        let (wp, wa) = (wrench(self.v, &fp), wrench(self.v, &fa));
+        let motor = [wp[1 + geo.axis], wp[2 - geo.axis], wa[1 + geo.axis]];
+        let w = Vector3::new(st.x[10], st.x[11], st.x[12]);
+        let dp = start.x.fixed_rows::<3>(0) - st.x.fixed_rows::<3>(0);
+        let dv = start.x.fixed_rows::<3>(3) - st.x.fixed_rows::<3>(3);
+        let acc = self.acc + self.kp.component_mul(&dp) + self.kd.component_mul(&dv);
+        let (tau, u_t, rho) = spin::control(self.s, self.v, &acc, &st.rotation(), &w, &motor, true);
+        let floor = self.boost.and_then(|(f, left)| (elapsed < left).then_some(f));
+        let f = spin::thrusts(geo, self.v.l, tau, u_t, rho, 0.0, 0.0, Some(PairLimits { f_max: self.f_max, floor }));
+        self.limit(&f)
+    }
+
+    fn limit(&self, f: &Vector4<f64>) -> Vector4<f64> {
+        let mut f = f.map(|x| x.clamp(0.0, self.f_max));
+        f[self.failed()] = 0.0;
+        f
+    }
+
+    /// The law's command with its torque about the pair's axis scaled by `k`: the difference
+    /// at most F_max / 2 each way, what a smaller one frees added to the pair's mean.
+    pub fn scaled(&self, f: &Vector4<f64>, k: f64) -> Vector4<f64> {
+        if k == 1.0 {
+            return *f; // the law's own, to the bit
+        }
+        let (a, b) = self.s.geometry.pair;
+        let (mean, d) = (0.5 * (f[a] + f[b]), 0.5 * (f[b] - f[a]));
+        let d2 = (k * d).clamp(-0.5 * self.f_max, 0.5 * self.f_max);
+        let mean2 = (mean + (d.abs() - d2.abs()).max(0.0)).clamp(d2.abs(), self.f_max - d2.abs());
+        let mut g = *f;
+        g[a] = mean2 - d2;
+        g[b] = mean2 + d2;
+        self.limit(&g)
+    }
+
+    /// The predicted cost of holding `first` over the block and then the law: the largest
+    /// altitude error over the horizon, or at its end the error where the vertical speed left
+    /// stops (a sink at `brake` [m/s^2], a climb at g), whichever is more. Both ways: a
+    /// candidate that lifts the vehicle past its reference is no better than one that sinks.
+    pub fn cost(&self, st0: &Predicted, first: &Vector4<f64>, brake: f64) -> f64 {
+        let mut plant = *self.v;
+        plant.m = self.mass;
+        let v = &plant;
+        let hp = self.hold.max(PREDICT_STEP);
+        let n_sub = (hp / PREDICT_STEP - 1e-9).ceil().max(1.0);
+        let hs = hp / n_sub;
+        let a = if self.motor_tau > 0.0 { 1.0 - (-hs / self.motor_tau).exp() } else { 1.0 };
+        let n = (self.horizon / hp).round().max(1.0) as usize;
+        let nb = (self.block / hp).round().max(1.0) as usize;
+        let mut st = *st0;
+        let mut left = Vector4::repeat(1.0);
+        left[self.failed()] = 0.0;
+        let mut err: f64 = (st.x[2] - self.z_ref).abs();
+        let mut held = *first;
+        for k in 0..n {
+            if k >= nb {
+                held = self.law(&st, st0, &held, k as f64 * hp);
+            }
+            for _ in 0..n_sub as usize {
+                let before = st.lag.component_mul(&left);
+                st.lag = lag_towards(&st.lag, &held, a);
+                let f = st.lag.component_mul(&left);
+                let mut u = wrench(v, &f);
+                if self.reaction {
+                    u[3] -= v.j_m * (v.omega_r(&f) - v.omega_r(&before)) / hs;
+                }
+                let om = v.omega_r(&f);
+                st.x = rk4(|s| rigid_body_rhs(v, &u, om, s), &st.x, hs);
+                let q = (st.x[6] * st.x[6] + st.x[7] * st.x[7] + st.x[8] * st.x[8] + st.x[9] * st.x[9]).sqrt();
+                for i in 6..10 {
+                    st.x[i] /= q;
+                }
+            }
+            err = err.max((st.x[2] - self.z_ref).abs());
+        }
+        let vz = st.x[5];
+        let stop = if vz < 0.0 { -vz * vz / (2.0 * brake) } else { vz * vz / (2.0 * v.g) };
+        err.max((st.x[2] + stop - self.z_ref).abs())
+    }
+
+    /// The torque scale of the candidate of least predicted cost (the law's, 1, on a tie).
+    pub fn best(&self, st: &Predicted, law: &Vector4<f64>, brake: f64) -> f64 {
+        let mut best = (1.0, self.cost(st, law, brake));
+        for &k in &TORQUE_SCALES[1..] {
+            let cost = self.cost(st, &self.scaled(law, k), brake);
+            if cost < best.1 {
+                best = (k, cost);
+            }
+        }
+        best.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::spin::SpinWeights;
+
+    fn rollout<'a>(v: &'a Vehicle, s: &'a Schedule, horizon: f64) -> Rollout<'a> {
+        Rollout {
+            v,
+            mass: v.m * 1.08,
+            s,
+            f_max: 1.1 * v.m * 1.08 * v.g / 2.0,
+            motor_tau: 0.03,
+            reaction: true,
+            acc: Vector3::new(0.0, 0.0, v.g),
+            kp: Vector3::new(4.0, 4.0, 36.0),
+            kd: Vector3::new(4.0, 4.0, 12.0),
+            z_ref: 1.0,
+            boost: None,
+            hold: 0.02,
+            block: BLOCK,
+            horizon,
+        }
+    }
+
+    #[test]
+    fn a_candidate_moves_the_torque_it_does_not_give_into_the_thrust() {
+        let v = Vehicle::default();
+        let s = Schedule::new(&v, 1, &SpinWeights { q_rate: 1.0, q_dir: 300.0, r_torque: 300.0 }, 1e-3, 0.03, 0.0, 5.5)
+            .unwrap();
+        let ro = rollout(&v, &s, 0.5);
+        let fm = ro.f_max;
+        // Rotor 2 lost: rotors 1 and 3 carry, 4 opposite.
+        let law = Vector4::new(0.7 * fm, 0.0, 0.9 * fm, 0.0);
+        assert_eq!(ro.scaled(&law, 1.0), law);
+        let none = ro.scaled(&law, 0.0);
+        assert_eq!((none[0], none[2]), (0.9 * fm, 0.9 * fm), "the pair at the mean plus what the torque took");
+        let twice = ro.scaled(&law, 2.0);
+        assert!((twice[2] - twice[0] - 0.4 * fm).abs() < 1e-12 && twice[2] == fm, "{twice:?}");
+        let up = ro.scaled(&Vector4::new(0.95 * fm, 0.3, fm, 0.0), 0.0);
+        assert_eq!((up[0], up[1], up[2]), (fm, 0.0, fm), "never past F_max, the failed rotor at nothing");
+    }
+
+    #[test]
+    fn the_prediction_flies_the_plants_rigid_body_and_charges_the_sink_it_leaves() {
+        // Held for the whole horizon (block = horizon), nothing pushing and no lag: a free fall
+        // from rest, whose drop and speed the cost charges with the stopping distance at `brake`.
+        let v = Vehicle::default();
+        let s = Schedule::new(&v, 1, &SpinWeights { q_rate: 1.0, q_dir: 300.0, r_torque: 300.0 }, 1e-3, 0.03, 0.0, 5.5)
+            .unwrap();
+        let mut ro = rollout(&v, &s, 0.1);
+        ro.block = 0.1;
+        ro.motor_tau = 0.0;
+        let st = Predicted::new(
+            &Vector3::new(0.0, 0.0, 1.0),
+            &Vector3::zeros(),
+            &Vector3::zeros(),
+            &Vector3::zeros(),
+            &Vector4::zeros(),
+        );
+        let (t, brake) = (0.1, 0.5);
+        let cost = ro.cost(&st, &Vector4::zeros(), brake);
+        let (drop, speed) = (v.g * t * t / 2.0, v.g * t);
+        let want = drop + speed * speed / (2.0 * brake);
+        // The vertical drag (K6 v / m) takes a little off both.
+        assert!(cost < want && cost > 0.99 * want, "cost {cost} against {want} without drag");
+        // At the hover thrust on the pair, with the rotors' states there, the vehicle stays put.
+        let hover = ro.mass * v.g / 2.0;
+        let f = Vector4::new(hover, 0.0, hover, 0.0);
+        let st =
+            Predicted::new(&Vector3::new(0.0, 0.0, 1.0), &Vector3::zeros(), &Vector3::zeros(), &Vector3::zeros(), &f);
+        assert!(ro.cost(&st, &f, brake) < 1e-9);
+    }
+}
