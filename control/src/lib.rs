@@ -917,7 +917,7 @@ impl Controller {
             let mut fa = self.applied;
             fa[j] *= left_j;
             let wa = self.alloc.wrench(&fa);
-            let motor = [wp[1 + geo.axis], wp[2 - geo.axis], wa[1 + geo.axis]];
+            let motor = geo.motor_states(&wp, &wa);
             let (tau, u_t, rho) = spin::control(s, v, &sp.acc, &rot, &inp.body_rates, &motor, how == Sample::Answered);
             u[0] = u_t;
             u[1 + geo.axis] = tau;

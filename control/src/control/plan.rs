@@ -115,7 +115,7 @@ impl Rollout<'_> {
         let mut fa = *held;
         fa[j] = 0.0;
         let (wp, wa) = (wrench(self.v, &fp), wrench(self.v, &fa));
-        let motor = [wp[1 + geo.axis], wp[2 - geo.axis], wa[1 + geo.axis]];
+        let motor = geo.motor_states(&wp, &wa);
         let w = Vector3::new(st.x[10], st.x[11], st.x[12]);
         let dp = start.x.fixed_rows::<3>(0) - st.x.fixed_rows::<3>(0);
         let dv = start.x.fixed_rows::<3>(3) - st.x.fixed_rows::<3>(3);

@@ -50,6 +50,13 @@ pub struct Geometry {
 }
 
 impl Geometry {
+    /// The motor states of the augmented design from the wrench of the produced thrusts and of
+    /// the command the plant holds (U_T, U_phi, U_theta, U_psi): the produced torque about the
+    /// pair's axis and about the other, and the held torque about the pair's axis.
+    pub fn motor_states(&self, produced: &Vector4<f64>, held: &Vector4<f64>) -> [f64; 3] {
+        [produced[1 + self.axis], produced[2 - self.axis], held[1 + self.axis]]
+    }
+
     pub fn new(failed: usize) -> Self {
         let opposite = (failed + 2) % 4;
         if failed % 2 == 1 {
