@@ -1182,6 +1182,16 @@ pub fn delayed_gains(k: &control::AsmcGains, cfg: &Config, yaw: bool) -> control
         k.v *= r * r;
     }
     k.gamma_max = k.gamma_max.min((k_max - k.c).max(0.0) * k.phi);
+    // Near the sliding surface the RBF weights' adaptation (eq. 48) closes a loop on s of its
+    // own, s' = -W^T D with (W^T D)' = alpha2 |D|^2 s, which only the switching term damps:
+    // s'' + (Gamma / phi) s' + alpha2 |D|^2 s = 0, an oscillator of 16 rad/s on the default
+    // gains. Where the cap leaves Gamma below gamma0, alpha2 goes down with the square of the
+    // cap, so that the oscillator keeps the damping ratio it has at gamma0 (none at 20 ms steps:
+    // left undamped, it grew into a roll limit cycle of +-10 to 60 degrees in the four-rotor mode,
+    // the three partial losses lost in the campaign; docs/ftc_real_motors.md section 12).
+    if k.gamma0 > 0.0 && k.gamma_max < k.gamma0 {
+        k.alpha2 *= (k.gamma_max / k.gamma0).powi(2);
+    }
     k
 }
 

@@ -104,6 +104,40 @@ fn a_loss_of_065_at_2_2_x_hover_is_flown_on_four_rotors() {
 }
 
 #[test]
+fn a_loss_of_065_at_2_2_x_hover_is_flown_on_four_rotors_at_20_ms_steps() {
+    // The same loss at the longest step, with no lag and with a 47.5 ms lag told: the
+    // vehicle spins at 2.9 rad/s in yaw (given up) and the attitude loops hold it. Before the RBF
+    // adaptation was bounded with the switching term (delayed_gains), its undamped loop rang into
+    // a roll limit cycle of +-10 degrees and more and the vehicle was lost.
+    for rotor in 1..=4 {
+        for lag in [0.0, 0.0475] {
+            let mut e = Experiment::new(
+                &format!("partial_step20_r{rotor}_lag{lag}"),
+                Setting::Physical,
+                Kind::Scenario1 { rotor, t_fault: 14.0, loss: 0.65 },
+            );
+            e.f_max = 2.2 * HOVER;
+            e.step = 0.02;
+            for (side, name, x) in [
+                (Side::Plant, "motor_tau", lag),
+                (Side::Controller, "motor_tau", lag),
+                (Side::Controller, "comm_step", 0.02),
+            ] {
+                e.extra.push((side, name, Value::Real(x)));
+            }
+            let (tr, m) = run(&e);
+            let (err, spin) = after_fault(&e, &tr);
+            let n = &e.name;
+            assert_eq!(m.detected_rotor, rotor as i32, "{n}: diagnosis");
+            assert!(!spin, "{n}: the spin mode ran");
+            assert!(err < 0.2 && m.max_tilt_deg < 10.0, "{n}: {err} m off, tilt {} deg", m.max_tilt_deg);
+            assert!(!m.lost && m.stable, "{n}: lost {} stable {}", m.lost, m.stable);
+            in_limits(&e, &m);
+        }
+    }
+}
+
+#[test]
 fn losses_from_one_half_are_decided_within_50_ms() {
     for (loss, four_rotors) in [(0.5, true), (0.65, true), (0.7, true), (0.9, false), (1.0, false)] {
         let e = Experiment::new(

@@ -97,3 +97,33 @@ fn declared_dependencies_hold() {
     let outputs = VARIABLES.iter().filter(|v| v.causality == fmi2_cs::Causality::Output).count();
     assert_eq!(md.matches(all.as_str()).count(), outputs, "each output lists every input");
 }
+
+#[test]
+fn at_long_steps_the_rbf_adaptation_keeps_the_damping_the_switching_term_gives_it() {
+    // delayed_gains on the default gains: near the sliding surface the RBF adaptation and the
+    // switching term make s'' + (Gamma / phi) s' + alpha2 |D|^2 s = 0; where the delay caps Gamma
+    // below gamma0, alpha2 goes with the square of the cap (the damping ratio at gamma0 kept).
+    let gains_at = |comm_step: f64, motor_tau: f64| {
+        let mut io = Store::from_starts(&VARIABLES);
+        io.set_real(V::CommStep, comm_step);
+        io.set_real(V::MotorTau, motor_tau);
+        let cfg = config(&io);
+        let g = gains(&io, &cfg);
+        assert!(cfg.delayed_attitude());
+        (g.att[0], quad_control::delayed_gains(&g.att[0], &cfg, false))
+    };
+    // A 50 ms lag told at 1 ms steps, or 5 ms steps told no lag: Gamma keeps room above gamma0,
+    // the adaptation is the configured one.
+    for (h, tau) in [(0.001, 0.05), (0.005, 0.0)] {
+        let (k, d) = gains_at(h, tau);
+        assert!(d.gamma_max >= k.gamma0 && d.alpha2 == k.alpha2, "{h} s, {tau} s: {d:?}");
+    }
+    // 10 ms steps: Gamma capped below gamma0, alpha2 scaled by the square of the cap.
+    let (k, d) = gains_at(0.01, 0.0);
+    assert!(d.gamma_max > 0.0 && d.gamma_max < k.gamma0, "{d:?}");
+    let zeta = |g: &AsmcGains, gamma: f64| gamma / g.phi / (2.0 * g.alpha2.sqrt());
+    assert!((zeta(&d, d.gamma_max) - zeta(&k, k.gamma0)).abs() < 1e-9 * zeta(&k, k.gamma0), "{d:?}");
+    // 20 ms steps: c takes the whole delay margin, no switching term is left, and no adaptation.
+    let (_, d) = gains_at(0.02, 0.0);
+    assert!(d.gamma_max == 0.0 && d.alpha2 == 0.0, "{d:?}");
+}
