@@ -109,17 +109,20 @@ fn emergency_landing_touches_down_softly_and_upright() {
 }
 
 #[test]
-fn the_papers_reconfiguration_fails_with_physical_rotors() {
+fn the_papers_reconfiguration_tilts_and_swings_with_physical_rotors() {
     for kind in [Kind::Scenario1 { rotor: 2, t_fault: 14.0, loss: 1.0 }, Kind::Scenario2 { rotor: 2, t_fault: 14.0 }] {
-        // With the default gains eq. (56) cannot hold the vehicle: it runs away horizontally
-        // (DESIGN's "lost" looks at the altitude only).
+        // With the default gains eq. (56) barely holds the vehicle: the roll loop asks for
+        // negative thrust half of the time, and it tilts beyond 50 degrees and swings 2 m away
+        // before it comes back (the spin mode: 7 mm). Until the position loop held its integrals
+        // while the thrust was short it ran away (20 m RMS).
         let mut e = Experiment::new("mode1_physical", Setting::Physical, kind);
         e.ftc_mode = 1;
         let (_, m) = run(&e);
         assert!(
-            m.max_horiz_exc > 1.0 && m.mean_horiz_err_last10 > 1.0 && m.max_tilt_deg > 30.0,
-            "{kind:?}: eq. (56) with 0 <= F <= F_max must fail: {m:?}"
+            m.max_horiz_exc > 1.0 && m.horiz_rms_after_fault > 0.3 && m.max_tilt_deg > 50.0,
+            "{kind:?}: eq. (56) with 0 <= F <= F_max tilts and swings: {m:?}"
         );
+        assert!(!m.lost && m.mean_horiz_err_last10 < 0.2, "{kind:?}: and comes back: {m:?}");
         assert!(m.min_cmd >= 0.0 && m.max_cmd <= e.f_max, "limits hold even so");
         // With the faster set-point filter of the first design (60 rad/s, docs/equations.md) it
         // fails as well: tilted beyond 30 degrees and metres away from the reference.

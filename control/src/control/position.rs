@@ -15,8 +15,13 @@ use serde::{Deserialize, Serialize};
 pub const XY_RESERVE: f64 = 0.3;
 /// At a low thrust margin the reserve's tilt would cost more than the margin (at 1.01, 17
 /// degrees sink the vehicle at 0.03 g): the reserve leaves the vertical at least this share of
-/// the margin over hover (campaign losses at margins below 1.1: 29 -> 24, docs/ftc_real_motors.md).
-pub const XY_VERTICAL_SHARE: f64 = 0.5;
+/// the margin over hover (campaign losses at margins below 1.1: 29 -> 24 with 0.5; 0.7 since the
+/// altitude integral no longer winds up, which had kept the thrust vector near vertical while
+/// the thrust was short: docs/ftc_real_motors.md, sections 7 and 13).
+pub const XY_VERTICAL_SHARE: f64 = 0.7;
+/// Above the reference, the share of the upward acceleration the thrust left gives that the
+/// sink towards it may need to stop there (the rest for the error left on arrival).
+pub const VERTICAL_BRAKE_SHARE: f64 = 0.5;
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PositionGains {
@@ -76,21 +81,55 @@ impl PositionPid {
         acc_max: f64,
     ) -> Setpoints {
         let e = r - pos;
+        let held = self.int_e;
         if integrate {
             self.int_e = (self.int_e + e * t).map(|x| x.clamp(-k.int_max, k.int_max));
         }
-        let mut acc = ddr + k.kd.component_mul(&(dr - vel)) + k.kp.component_mul(&e) + k.ki.component_mul(&self.int_e);
-        acc += k_drag.component_mul(vel) / m;
-        acc[2] += g;
+        let pid = |int: &Vector3<f64>| {
+            let mut acc = ddr + k.kd.component_mul(&(dr - vel)) + k.kp.component_mul(&e) + k.ki.component_mul(int);
+            acc += k_drag.component_mul(vel) / m;
+            acc[2] += g;
+            acc
+        };
+        // Above the reference and sinking, only as fast as the thrust left can stop at it: at a low
+        // margin the rotors lift a few percent more than the weight, so a sink of 0.4 m/s takes
+        // metres to brake (the spin mode's altitude cycled +-0.5 m with a 7 s period). What the
+        // vertical command gains from the sink's limit, for an integral int_z:
+        let above = -e[2];
+        let brake = |int_z: f64| {
+            if !(above > 0.0 && vel[2] < dr[2] && acc_max.is_finite() && k.kd[2] > 0.0) {
+                return 0.0;
+            }
+            let hover = (g + k.ki[2] * int_z).max(0.5 * g);
+            let v_floor = dr[2] - (2.0 * VERTICAL_BRAKE_SHARE * (acc_max - hover).max(0.0) * above).sqrt();
+            k.kd[2] * (v_floor - (dr[2] + k.kp[2] / k.kd[2] * e[2])).max(0.0)
+        };
+        let mut acc = pid(&self.int_e);
+        // Anti-windup: an axis the rotors cannot serve further in the error's direction holds its
+        // integral (the vertical beyond the thrust available, at the floor below, or kept to the
+        // sink it can brake; the horizontal beyond what the vertical leaves it). Wound up over a
+        // sink at a low margin, the altitude integral (Ki_z = 12) overshot the reference by 0.5 m
+        // after every climb.
+        let clipped_h =
+            acc[0].hypot(acc[1]) > horizontal_max(k, acc[2].max(0.1 * g), acc_max, self.reserve(k, g, acc_max));
+        let wound = [
+            clipped_h && e[0] * acc[0] > 0.0,
+            clipped_h && e[1] * acc[1] > 0.0,
+            (acc[2] >= acc_max && e[2] > 0.0) || (acc[2] <= 0.1 * g && e[2] < 0.0) || brake(self.int_e[2]) > 0.0,
+        ];
+        if integrate && wound.iter().any(|&w| w) {
+            for i in 0..3 {
+                if wound[i] {
+                    self.int_e[i] = held[i];
+                }
+            }
+            acc = pid(&self.int_e);
+        }
+        acc[2] += brake(self.int_e[2]);
         // Never ask for thrust pointing down; limit the tilt of the thrust vector.
         acc[2] = acc[2].max(0.1 * g);
         let horiz = (acc[0] * acc[0] + acc[1] * acc[1]).sqrt();
-        let max_h = acc[2] * k.tilt_max.tan();
-        // Vertical first: where the rotors cannot give the whole vector (acc_max, the thrust
-        // available over m), the horizontal part gets only what the vertical leaves, but never
-        // less than XY_RESERVE of it. A tilt the thrust cannot pay for sinks the vehicle: at a
-        // thrust margin of 1.09, any tilt beyond 24 degrees.
-        let max_h = max_h.min((acc_max * acc_max - acc[2] * acc[2]).max(0.0).sqrt().max(self.reserve(k, g, acc_max)));
+        let max_h = horizontal_max(k, acc[2], acc_max, self.reserve(k, g, acc_max));
         if horiz > max_h {
             acc[0] *= max_h / horiz;
             acc[1] *= max_h / horiz;
@@ -101,6 +140,15 @@ impl PositionPid {
         let theta_d = (acc[0] * cp + acc[1] * sp).atan2(acc[2]);
         Setpoints { acc, u_t, phi_d, theta_d }
     }
+}
+
+/// The largest horizontal acceleration for a vertical `acc_z`: the tilt limit, and vertical
+/// first: where the rotors cannot give the whole vector (acc_max, the thrust available over m),
+/// the horizontal part gets only what the vertical leaves, but never less than the reserve. A
+/// tilt the thrust cannot pay for sinks the vehicle: at a thrust margin of 1.09, any tilt beyond
+/// 24 degrees.
+fn horizontal_max(k: &PositionGains, acc_z: f64, acc_max: f64, reserve: f64) -> f64 {
+    (acc_z * k.tilt_max.tan()).min((acc_max * acc_max - acc_z * acc_z).max(0.0).sqrt().max(reserve))
 }
 
 impl Default for PositionPid {
@@ -157,19 +205,19 @@ mod tests {
 
     #[test]
     fn the_vertical_comes_first_when_the_thrust_is_short() {
-        // Sinking 1 m/s, 1 m off in x, with thrust for 1.15 g: the vertical keeps its demand and
+        // Sinking 1 m/s, 2 m off in x, with thrust for 1.5 g: the vertical keeps its demand and
         // the horizontal gets XY_RESERVE of the available acceleration, not the 0.5 rad tilt.
         let g = 9.81;
         let z = Vector3::zeros();
         let vel = Vector3::new(0.0, 0.0, -1.0);
-        let r = Vector3::new(1.0, 0.0, 0.0);
+        let r = Vector3::new(2.0, 0.0, 0.0);
         let free = step(&mut PositionPid::new(), &z, &vel, &r, 0.0, f64::INFINITY);
-        let acc_max = 1.15 * g;
+        let acc_max = 1.5 * g;
         let s = step(&mut PositionPid::new(), &z, &vel, &r, 0.0, acc_max);
         assert_eq!(s.acc[2], free.acc[2]);
         assert!(free.acc[2] > acc_max && free.acc[0] > XY_RESERVE * acc_max);
         assert!((s.acc[0] - XY_RESERVE * acc_max).abs() < 1e-12 && s.acc[1] == 0.0, "{:?}", s.acc);
-        // At a margin of 1.02 the reserve leaves the vertical 1.01 g: a tilt of 8 degrees, not 17.
+        // At a margin of 1.02 the reserve leaves the vertical 1.014 g: a tilt of 6 degrees, not 17.
         let acc_max = 1.02 * g;
         let s = step(&mut PositionPid::new(), &z, &vel, &r, 0.0, acc_max);
         let keep = g + XY_VERTICAL_SHARE * 0.02 * g;
@@ -178,6 +226,58 @@ mod tests {
         // With thrust to spare the limit changes nothing.
         let s = step(&mut PositionPid::new(), &z, &vel, &r, 0.0, 3.0 * g);
         assert_eq!(s.acc, free.acc);
+    }
+
+    /// A point mass under the loop's vertical command, clipped to what the rotors give
+    /// ([0.1 g, acc_max]), from `z0` at rest to the reference 1 m: the largest error below and
+    /// above the reference after it is first reached, over 20 s.
+    fn vertical_flight(z0: f64, acc_max: f64, brake: bool) -> (f64, f64) {
+        let g = 9.81;
+        let mut pid = PositionPid::new();
+        let (mut pos, mut vel) = (Vector3::new(0.0, 0.0, z0), Vector3::zeros());
+        let r = Vector3::new(0.0, 0.0, 1.0);
+        let z = Vector3::zeros();
+        let (mut below, mut above, mut reached) = (0.0_f64, 0.0_f64, false);
+        for _ in 0..20000 {
+            // Without the braking rule: the same loop told of no limit above the reference.
+            let limit = if brake || pos[2] < 1.0 { acc_max } else { f64::INFINITY };
+            let s = pid.step(&gains(), &pos, &vel, &r, &z, &z, 0.0, 0.65, g, &z, 1e-3, true, limit);
+            vel[2] += (s.acc[2].clamp(0.1 * g, acc_max) - g) * 1e-3;
+            pos[2] += vel[2] * 1e-3;
+            reached |= (pos[2] - 1.0) * (z0 - 1.0) <= 0.0;
+            if reached {
+                below = below.max(1.0 - pos[2]);
+                above = above.max(pos[2] - 1.0);
+            }
+        }
+        (below, above)
+    }
+
+    #[test]
+    fn at_a_low_margin_the_altitude_neither_winds_up_nor_sinks_faster_than_it_can_brake() {
+        let g = 9.81;
+        // From 0.5 m below with 2 % of thrust to spare: the integral held while the thrust is
+        // short, so the climb does not overshoot by what it wound up.
+        let (_, above) = vertical_flight(0.5, 1.02 * g, true);
+        assert!(above < 0.05, "overshoot {above} m");
+        let mut pid = PositionPid::new();
+        let (pos, vel, r, z) = (Vector3::zeros(), Vector3::zeros(), Vector3::new(0.0, 0.0, 0.5), Vector3::zeros());
+        for _ in 0..1000 {
+            pid.step(&gains(), &pos, &vel, &r, &z, &z, 0.0, 0.65, g, &z, 1e-3, true, 1.02 * g);
+        }
+        assert_eq!(pid.int_e[2], 0.0, "the integral wound up while the thrust was short");
+        // From 0.5 m above: the sink is kept to what 2 % can stop, where the linear loop sinks at
+        // up to a metre per second and undershoots by far more.
+        let (below, _) = vertical_flight(1.5, 1.02 * g, true);
+        let (below_free, _) = vertical_flight(1.5, 1.02 * g, false);
+        assert!(below < 0.05 && below_free > 0.2, "undershoot {below} m, {below_free} m without the rule");
+        // With thrust to spare the rule changes nothing.
+        let mut a = PositionPid::new();
+        let mut b = PositionPid::new();
+        let (pos, vel, r) = (Vector3::new(0.0, 0.0, 1.5), Vector3::new(0.0, 0.0, -1.0), Vector3::new(0.0, 0.0, 1.0));
+        let sa = a.step(&gains(), &pos, &vel, &r, &z, &z, 0.0, 0.65, g, &z, 1e-3, true, 4.0 * g);
+        let sb = b.step(&gains(), &pos, &vel, &r, &z, &z, 0.0, 0.65, g, &z, 1e-3, true, f64::INFINITY);
+        assert_eq!(sa.acc, sb.acc);
     }
 
     #[test]
