@@ -16,12 +16,17 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
+from fmpy import read_model_description
 from fmpy.ssp.ssd import read_ssd, read_ssv
 
 from quadftc_sim.catalog import REF_NAMES, Catalog, reference_at
+from quadftc_sim.harness import fmu_path
 from quadftc_sim.ssp import SSP, catalogue_run, fmpy_ssp, libcosim, parameters
 
 CAT = Catalog.load()
+# quadftc's default spin_probe, from its modelDescription
+_CTRL = {v.name: v for v in read_model_description(str(fmu_path("quadftc"))).modelVariables}
+SPIN_PROBE = float(_CTRL["spin_probe"].start)
 SETS = [s.name.removeprefix("ssp_") for s in CAT.specs("ssp")]
 OMS = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"
 NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
@@ -58,8 +63,11 @@ def check(name, t, v):
         assert np.max(np.abs(z[t >= s.windows["settle"]] - 1.0)) <= s.bounds["max_alt_err_after_1s"]["max"]
         return
     after = t >= tf
-    # the reconfiguration stops the failed rotor's command within the switch-time bound
-    stopped = t[after & (np.abs(v[f"F_cmd_{rotor}"]) == 0.0)]
+    # the reconfiguration stops the failed rotor's command within the switch-time bound (or, where
+    # the pair lacks 1.3 m g, probes it at spin_probe F_max for 0.25 s: docs/ftc_real_motors.md,
+    # section 14)
+    probe = s.ctrl.get("spin_probe", SPIN_PROBE) * f_max
+    stopped = t[after & (np.abs(v[f"F_cmd_{rotor}"]) <= probe + 1e-12)]
     assert len(stopped) and stopped[0] - tf <= s.bounds["switch_time"]["max"] + 1e-9, stopped[:3]
     assert np.max(1.0 - z[after]) <= s.bounds["max_alt_drop"]["max"]
     late = np.nonzero(after & (np.abs(z - 1.0) > s.windows["recovery_band"]))[0]

@@ -58,6 +58,10 @@ pub struct Config {
     pub plan_horizon: f64,
     /// the transition is planned below this thrust margin, 2 F_max over the plant's weight
     pub plan_margin: f64,
+    /// spin mode with limits and partial losses: entered with nothing known of the failed rotor,
+    /// it commands the rotor this share of F_max for SPIN_PROBE_WINDOW and flies what it still
+    /// gives (`Controller::probing`); 0: off
+    pub spin_probe: f64,
     /// after a handled failure, descend at `Gains::land_rate` and touch down
     pub land_after_fault: bool,
     /// Most ticks one `advance` may run (the bound on the work of one communication step)
@@ -390,6 +394,8 @@ pub struct Controller {
     pub lags: LagFactors,
     /// the plant's mass as the altitude loop's integral gave it at the switch to the spin mode
     pub mass_at_switch: Option<f64>,
+    /// the spin mode's probe of the failed rotor (`probing`)
+    pub probe: fdi::Probe,
     /// the planned transition's last choice: the scale of the law's torque (control::plan)
     pub plan_scale: Option<f64>,
 }
@@ -439,6 +445,7 @@ impl Controller {
             lags: LagFactors::new(&cfg),
             mass_at_switch: None,
             plan_scale: None,
+            probe: fdi::Probe::default(),
         };
         c.tick(g, inp, Sample::Answered);
         c.answered = true;
@@ -486,6 +493,9 @@ impl Controller {
                     cfg.plan_margin,
                     control::plan::HORIZON_MAX
                 ));
+            }
+            if !(0.0..=1.0).contains(&cfg.spin_probe) {
+                return Err(format!("spin_probe = {} must be within [0, 1] (a share of F_max)", cfg.spin_probe));
             }
             if !(cfg.opposite_fraction.is_finite() && cfg.opposite_tilt_max.is_finite()) {
                 return Err(format!(
@@ -610,7 +620,8 @@ impl Controller {
         let motor = [self.applied, self.f_prod, self.f_prod_sample, self.f_eq, self.f_prod_doubt, o.loe];
         let finite_motor = motor.iter().flat_map(|x| x.iter()).all(|x| x.is_finite())
             && self.step_est.is_finite()
-            && self.step_doubt.is_finite();
+            && self.step_doubt.is_finite()
+            && self.probe.is_finite();
         if !finite_motor
             || !self.yaw_drag.is_finite()
             || !(0.0..=1.0).contains(&self.eta)
@@ -681,6 +692,32 @@ impl Controller {
     pub fn holds(&self, g: &Gains, eta: f64) -> bool {
         let (v, r) = (&self.cfg.vehicle, &g.partial);
         eta >= r.eta_min && 2.0 * self.cfg.f_max * (1.0 + eta) >= (1.0 + r.margin) * v.m * v.g
+    }
+
+    /// The thrust the failed rotor at effectiveness `eta` and its opposite each give in the spin
+    /// mode (`spin_extra`): a share of it, and only what the pair lacks for a margin of
+    /// SPIN_EXTRA_MARGIN (a mismatch of the two is a torque the spin mode can only steer around).
+    fn extra_thrust(&self, eta: f64) -> f64 {
+        let (p, v) = (&self.cfg, &self.cfg.vehicle);
+        let short = 0.5 * (SPIN_EXTRA_MARGIN * v.m * v.g - 2.0 * p.f_max);
+        (SPIN_EXTRA_SHARE * eta * p.f_max).min(short.max(0.0))
+    }
+
+    /// Whether the spin mode probes the failed rotor at this tick: physical spin mode with
+    /// partial losses on, nothing known of the rotor (armed at the switch; `spin_extra` 0),
+    /// within SPIN_PROBE_WINDOW of the switch, and a pair short of SPIN_EXTRA_MARGIN (else there
+    /// is nothing to gain).
+    fn probing(&self, t: f64) -> bool {
+        let p = &self.cfg;
+        p.spin_probe > 0.0
+            && self.probe.armed
+            && p.partial_losses
+            && p.ftc == FtcMode::Spin
+            && p.thrust_limits
+            && self.supervisor.reconfigured().is_some()
+            && self.spin_extra == 0.0
+            && t - self.supervisor.t_switch < SPIN_PROBE_WINDOW
+            && self.extra_thrust(1.0) > 0.0
     }
 
     /// The fraction of its thrust each rotor gives as the supervisor handles it: 0 for a rotor
@@ -831,6 +868,7 @@ impl Controller {
                 self.supervisor.on_flag_partial(j, t);
             } else {
                 self.supervisor.on_flag(j, p.ftc, t);
+                self.probe.armed = true;
             }
             event = Event::Detected {
                 rotor: j,
@@ -858,13 +896,39 @@ impl Controller {
                     {
                         0.0
                     } else {
-                        // only what the pair lacks for a margin of SPIN_EXTRA_MARGIN: a mismatch of the
-                        // two is a torque the spin mode can only steer around
-                        let short = 0.5 * (SPIN_EXTRA_MARGIN * v.m * v.g - 2.0 * p.f_max);
-                        (SPIN_EXTRA_SHARE * self.eta * p.f_max).min(short.max(0.0))
+                        self.extra_thrust(self.eta)
                     };
+                // Nothing settled is known of the rotor (or it reads under a tenth): the spin mode
+                // probes it. A settled estimate read as total later (a 0.6 loss flown 11 s on
+                // four rotors read so for a tick) is not probed: that rotor gives a lot.
+                self.probe.armed = !settled || self.eta < SPIN_EXTRA_ETA_MIN;
                 self.supervisor.escalate(t);
                 event = Event::Escalated { rotor: j, eta: self.eta };
+            }
+        }
+        // --- The spin mode learns what the failed rotor still gives: entered with nothing
+        // known of it (a flag read as total, or escalated before the estimate settled), it
+        // commands the rotor spin_probe F_max for SPIN_PROBE_WINDOW and reads what it gives from
+        // the body rates (fdi::Probe); a near-total loss (0.9 to 0.98) then flies as spin_extra,
+        // its opposite matched. At a margin of 1.02 the 4 % such a rotor gives is twice the margin.
+        if let (Some(j), true) = (self.supervisor.reconfigured(), self.probing(t)) {
+            let since = t - self.supervisor.t_switch;
+            // f_prod models the tick's interval that ends now: the rest of the rotors' torque,
+            // and the probe's thrust.
+            let mut rest = f_prod;
+            rest[j] = 0.0;
+            let w = self.alloc.wrench(&rest);
+            self.probe.tick(v, &Vector3::new(w[1], w[2], w[3]), f_prod[j], ts);
+            if fresh && since >= SPIN_PROBE_WAIT {
+                self.probe.measured(v, &inp.body_rates, v.omega_r(&rest), j);
+            }
+            if since + ts >= SPIN_PROBE_WINDOW - 0.5 * ts {
+                let col = (self.alloc.e[(1, j)], self.alloc.e[(2, j)]);
+                let eta = self.probe.eta(v, col).unwrap_or(0.0);
+                if eta >= SPIN_PROBE_ETA_MIN {
+                    self.eta = eta.min(1.0);
+                    self.spin_extra = self.extra_thrust(self.eta);
+                }
             }
         }
         let reconf = self.supervisor.reconfigured();
@@ -983,6 +1047,7 @@ impl Controller {
         // --- The transition planned by rollout (control::plan): at a low thrust margin, for
         // plan_window after the switch, the least predicted altitude error among the law's
         // command and the same with its torque scaled.
+        let probing = self.probing(t);
         let raw = match reconf {
             Some(j) if spin_mode && how == Sample::Answered && self.spin_extra == 0.0 => {
                 let since = t - self.supervisor.t_switch;
@@ -1019,7 +1084,12 @@ impl Controller {
                     let every = (control::plan::PREDICT_STEP / hold).round().max(1.0) as u64;
                     let tick_in = (since / ts).round() as u64;
                     if tick_in.is_multiple_of(every) || self.plan_scale.is_none() {
-                        let st = control::plan::Predicted::new(&inp.pos, &inp.vel, &e, &inp.body_rates, &self.f_prod);
+                        // (the probed rotor's modelled thrust is the probe's, not the plant's)
+                        let mut fp = self.f_prod;
+                        if probing {
+                            fp[j] = 0.0;
+                        }
+                        let st = control::plan::Predicted::new(&inp.pos, &inp.vel, &e, &inp.body_rates, &fp);
                         self.plan_scale = Some(ro.best(&st, &law, (2.0 * p.f_max / mass - v.g).max(0.01 * v.g)));
                     }
                     ro.scaled(&law, self.plan_scale.unwrap_or(1.0))
@@ -1051,10 +1121,10 @@ impl Controller {
             }
         }
         if let (Some(j), true) = (reconf, self.spin_extra == 0.0) {
-            f_cmd[j] = 0.0;
+            f_cmd[j] = if probing { p.spin_probe.min(1.0) * p.f_max } else { 0.0 };
         }
         self.cmd_prev = f_cmd;
-        self.predict_next(g, inp, how, &f_cmd, &correction);
+        self.predict_next(g, inp, how, &f_cmd, &correction, probing);
         self.out = Outputs {
             f_cmd,
             u,
@@ -1084,7 +1154,15 @@ impl Controller {
     /// interval (k Ts, (k + 1) Ts], with the command the plant holds over it: this tick's if it
     /// answers the measurement (`f_cmd`), else the step's (`applied`, set by `advance`). Through the lag (exact for a held command, the plant's own
     /// discretisation) this is the thrust the rotors give if healthy.
-    fn predict_next(&mut self, g: &Gains, inp: &Inputs, how: Sample, f_cmd: &Vector4<f64>, c: &fdi::Correction) {
+    fn predict_next(
+        &mut self,
+        g: &Gains,
+        inp: &Inputs,
+        how: Sample,
+        f_cmd: &Vector4<f64>,
+        c: &fdi::Correction,
+        probing: bool,
+    ) {
         let (p, ts) = (self.cfg, self.cfg.ts);
         let v = &p.vehicle;
         let next = if how == Sample::Answered { *f_cmd } else { self.applied };
@@ -1095,7 +1173,8 @@ impl Controller {
         let omega_before = v.omega_r(&self.f_prod.component_mul(&left));
         self.f_prod = if p.motor_tau > 0.0 { lag_towards(&self.f_prod, &next, self.lags.motor) } else { next };
         self.f_prod_doubt = lag_towards(&self.f_prod_doubt, &next, self.lags.doubt);
-        let f = self.f_prod;
+        // The model of what the rotors give, the probed rotor left out (its probe is a question).
+        let f = if probing { self.f_prod.component_mul(&left) } else { self.f_prod };
         // The reaction of the modelled speed change on the body, -J_m dOmega/dt about z (a jump
         // when the lag is not told: the plant spreads the same impulse over its own lag).
         let reaction =
@@ -1105,10 +1184,14 @@ impl Controller {
         let xi = known_accelerations(v, &inp.euler_rates, v.omega_r(&f));
         let mut delta = fdi::known_term(v, &xi, &inp.euler, inp.vel[2], w[0]);
         delta[2] += reaction / v.iz;
-        self.step_est.predict(&self.obs_gains, &f, &u, &delta, ts);
-        let (fd, wd) = (self.f_prod_doubt, self.alloc.wrench(&self.f_prod_doubt));
+        // (f_mean stays over the modelled command: the ratio is of what the probe asked)
+        let fp = self.f_prod;
+        self.step_est.predict(&self.obs_gains, &fp, &u, &delta, ts);
+        let fd = if probing { self.f_prod_doubt.component_mul(&left) } else { self.f_prod_doubt };
+        let wd = self.alloc.wrench(&fd);
         let u_doubt = Vector4::new(wd[1], wd[2], wd[3], wd[0]);
-        self.step_doubt.predict(&self.obs_gains, &fd, &u_doubt, &delta, ts);
+        let fpd = self.f_prod_doubt;
+        self.step_doubt.predict(&self.obs_gains, &fpd, &u_doubt, &delta, ts);
         self.step_ticks = self.step_ticks.saturating_add(1);
         self.observer.predict(&self.obs_gains, c, &u, &delta, ts);
     }
@@ -1123,6 +1206,15 @@ pub const SPIN_EXTRA_ETA_MIN: f64 = 0.1;
 pub const SPIN_EXTRA_SETTLE: f64 = 0.2;
 /// ... and only as much as the pair lacks for this thrust over m g.
 pub const SPIN_EXTRA_MARGIN: f64 = 1.3;
+/// The spin mode entered with nothing known of the failed rotor commands it `spin_probe` F_max
+/// (unmatched, its torque is eta spin_probe F_max L: for a 0.9 loss a twentieth of F_max L) for
+/// this long [s] after the switch, ...
+pub const SPIN_PROBE_WINDOW: f64 = 0.25;
+/// ... reads the body's angular momentum from this time on (the rotors' lag, the spin-down of
+/// the opposite rotor) to the window's last measurement (fdi::Probe) ...
+pub const SPIN_PROBE_WAIT: f64 = 0.1;
+/// ... and flies what the rotor gives (spin_extra) if its effectiveness reads at least this.
+pub const SPIN_PROBE_ETA_MIN: f64 = 0.02;
 
 /// Four-rotor mode: the heading is tracked again only below this yaw rate [rad/s].
 pub const YAW_RESUME_RATE: f64 = 0.5;

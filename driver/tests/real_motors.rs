@@ -228,6 +228,81 @@ fn a_spin_mode_after_the_four_rotor_mode_keeps_what_the_failed_rotor_still_gives
     in_limits(&e, &m);
 }
 
+/// A loss of `loss` of `rotor` in hover at F_max 2.2 x hover on a plant 8 % heavier (the pair
+/// alone lifts 1.02 x the weight), a 30 ms lag told, at `step`, with the spin-mode probe at
+/// `probe` (0: off).
+fn near_total(rotor: usize, loss: f64, step: f64, probe: f64) -> Experiment {
+    let mut e = Experiment::new(
+        &format!("near_total_r{rotor}_loss{loss}_step{step}_probe{probe}"),
+        Setting::Physical,
+        Kind::Scenario1 { rotor, t_fault: 14.0, loss },
+    );
+    e.f_max = 2.2 * HOVER;
+    e.step = step;
+    for (side, name, x) in [
+        (Side::Plant, "m", 1.08 * 0.65),
+        (Side::Plant, "motor_tau", 0.03),
+        (Side::Controller, "motor_tau", 0.03),
+        (Side::Controller, "comm_step", step),
+        (Side::Controller, "spin_probe", probe),
+    ] {
+        e.extra.push((side, name, Value::Real(x)));
+    }
+    e
+}
+
+#[test]
+fn a_near_total_loss_read_as_total_is_flown_with_what_the_rotor_still_gives() {
+    // The flag reads a 0.9 loss as total (the estimate overshoots), so the spin mode starts with
+    // nothing known of the rotor. Probed for 0.25 s it reads what the rotor gives from the body
+    // rates, and the rotor and its opposite give it: 8 % more thrust where the pair has 2 %.
+    for rotor in 1..=4 {
+        let e = near_total(rotor, 0.9, 0.01, 0.15);
+        let (tr, m) = run(&e);
+        let (_, off) = run(&near_total(rotor, 0.9, 0.01, 0.0));
+        let n = &e.name;
+        assert!(off.lost, "{n}: without the probe the pair alone sinks {} m", off.max_alt_drop);
+        assert!(!m.lost && m.max_alt_drop < 0.2, "{n}: probed, the drop is {} m", m.max_alt_drop);
+        assert!(m.max_tilt_deg < 25.0 && m.horiz_max_after_fault < 1.0, "{n}: {m:?}");
+        // after the probe's window the failed rotor and its opposite are on
+        let (state, time) = (tr.col("ftc_state"), &tr.time);
+        let (fj, fo) = (tr.col(&format!("F_cmd_{rotor}")), tr.col(&format!("F_cmd_{}", (rotor + 1) % 4 + 1)));
+        let t_on = 14.0 + m.detection_time.unwrap() + 0.3;
+        let on = (0..time.len()).filter(|&k| time[k] > t_on).all(|k| state[k] == 2.0 && fj[k] > 0.0 && fo[k] > 0.0);
+        assert!(on, "{n}: rotors {rotor} and its opposite on in the spin mode");
+        in_limits(&e, &m);
+    }
+    // At 1 ms steps, a 0.95 loss.
+    let (_, m) = run(&near_total(2, 0.95, 0.001, 0.15));
+    let (_, off) = run(&near_total(2, 0.95, 0.001, 0.0));
+    assert!(m.max_alt_drop < 0.2 && off.max_alt_drop > 0.4, "{} m against {} m", m.max_alt_drop, off.max_alt_drop);
+}
+
+#[test]
+fn a_total_loss_is_probed_and_flown_on_the_pair_alone() {
+    // The same plant with the rotor gone, at F_max 2.5 x hover (the pair lifts 1.16 x the
+    // weight): the probe reads nothing, so after its window the failed rotor and its opposite
+    // get no command; at a margin the pair has (3 x hover) the spin mode never probes and flies
+    // bit for bit as without it.
+    let mut e = near_total(3, 1.0, 0.01, 0.15);
+    e.f_max = 2.5 * HOVER;
+    let (tr, m) = run(&e);
+    assert!(!m.lost && m.max_alt_drop < 0.2, "{m:?}");
+    let t_off = 14.0 + m.detection_time.unwrap() + 0.3;
+    let (f3, f1) = (tr.col("F_cmd_3"), tr.col("F_cmd_1"));
+    let off = (0..tr.time.len()).filter(|&k| tr.time[k] > t_off).all(|k| f3[k] == 0.0 && f1[k] == 0.0);
+    assert!(off, "rotors 3 and 1 stopped after the probe");
+    let fly = |probe: f64| {
+        let mut e = near_total(3, 1.0, 0.01, probe);
+        e.f_max = 3.0 * HOVER;
+        run(&e).0
+    };
+    let (a, b) = (fly(0.15), fly(0.0));
+    for c in ["F_cmd_1", "F_cmd_2", "F_cmd_3", "F_cmd_4", "z"] {
+        assert!(a.col(c).iter().zip(b.col(c)).all(|(x, y)| x.to_bits() == y.to_bits()), "{c} differs");
+    }
+}
+
 #[test]
 fn the_tilted_spin_lifts_with_the_opposite_rotor_too() {
     // opposite_fraction 0.15 (tilt unbounded): the opposite rotor at 0.15 of the pair, the spin

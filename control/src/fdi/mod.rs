@@ -236,6 +236,120 @@ impl StepResidual {
     }
 }
 
+/// The spin mode's probe of a failed rotor (Controller::probing): what the rotor still gives,
+/// from the body's angular momentum about roll and pitch over a window of fresh measurements,
+/// I (w1 - w0) = integral of (tau - w x (I w + J_m Omega e3) - K_rot w) dt, with the modelled
+/// torque tau leaving the probed rotor out; what is left over is eta times its probe's
+/// modelled thrust along its torque column, and sqrt(eta) times its gyroscopic term (its speed
+/// goes with the square root of what it gives). Rigid-body equations of the body rates (the plant's),
+/// not the observer's eq. (1) in Euler rates, which at the spin mode's tilt and rates reads
+/// the transition itself as a torque (a 0.95 loss read 0.06 to 0.24 there).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Probe {
+    /// whether the spin mode was entered with nothing known of the rotor (Controller::probing)
+    pub armed: bool,
+    /// whether the window has its first measurement
+    pub started: bool,
+    /// body rates at the window's first and at its last measurement
+    pub w0: Vector3<f64>,
+    pub w_last: Vector3<f64>,
+    /// -w x h - K_rot w at the last measurement (its trapezoid with the next one)
+    pub known_last: Vector3<f64>,
+    /// the integrals up to the last measurement: modelled torque and known terms, the probe,
+    /// and the probed rotor's gyroscopic term at full effectiveness
+    pub torque: Vector3<f64>,
+    pub probe: f64,
+    pub gyro: Vector3<f64>,
+    /// the same since the last measurement (the gyroscopic term's rotor speed), and its length
+    pub torque_since: Vector3<f64>,
+    pub probe_since: f64,
+    pub speed_since: f64,
+    pub h_since: f64,
+}
+
+impl Default for Probe {
+    fn default() -> Self {
+        Probe {
+            armed: false,
+            started: false,
+            w0: Vector3::zeros(),
+            w_last: Vector3::zeros(),
+            known_last: Vector3::zeros(),
+            torque: Vector3::zeros(),
+            probe: 0.0,
+            gyro: Vector3::zeros(),
+            torque_since: Vector3::zeros(),
+            probe_since: 0.0,
+            speed_since: 0.0,
+            h_since: 0.0,
+        }
+    }
+}
+
+impl Probe {
+    /// One tick of length `ts` over which the rotors were modelled to give the torque `tau`
+    /// (the probed rotor left out) and the probed rotor its probe's thrust `f_probe`.
+    pub fn tick(&mut self, v: &quad_model::Vehicle, tau: &Vector3<f64>, f_probe: f64, ts: f64) {
+        if self.started {
+            self.torque_since += tau * ts;
+            self.probe_since += f_probe * ts;
+            self.speed_since += (f_probe.max(0.0) / v.b).sqrt() * ts;
+            self.h_since += ts;
+        }
+    }
+
+    /// A fresh measurement of the body rates `w` with the residual rotor speed `omega` of the
+    /// other rotors; `rotor` is the probed one (0..3).
+    pub fn measured(&mut self, v: &quad_model::Vehicle, w: &Vector3<f64>, omega: f64, rotor: usize) {
+        let h = v.inertia().component_mul(w) + Vector3::z() * (v.j_m * omega);
+        let known = -w.cross(&h) - v.k_rot.component_mul(w);
+        if self.started {
+            self.torque += self.torque_since + (self.known_last + known) * (0.5 * self.h_since);
+            self.probe += self.probe_since;
+            // -w x (J_m Omega_j e3) of the probed rotor at full effectiveness (Omega's sign
+            // of rotor j, as in Vehicle::omega_r), with w the mean of the two measurements.
+            let sign = if rotor % 2 == 1 { 1.0 } else { -1.0 };
+            let wm = (self.w_last + w) * 0.5;
+            self.gyro -= wm.cross(&Vector3::z()) * (v.j_m * sign * self.speed_since);
+        } else {
+            *self = Probe { armed: self.armed, started: true, w0: *w, ..Probe::default() };
+        }
+        self.w_last = *w;
+        self.known_last = known;
+        self.torque_since = Vector3::zeros();
+        self.probe_since = 0.0;
+        self.speed_since = 0.0;
+        self.h_since = 0.0;
+    }
+
+    /// The probed rotor's effectiveness eta: the roll and pitch torque left over, projected on
+    /// the rotor's roll and pitch column `col` (N m per N), is eta P + sqrt(eta) G with P the
+    /// probe's integral and G its gyroscopic term's projection; None before a window of two
+    /// measurements. A reading below nothing (noise) is returned as it is, negative.
+    pub fn eta(&self, v: &quad_model::Vehicle, col: (f64, f64)) -> Option<f64> {
+        if !self.started || self.probe <= 0.0 {
+            return None;
+        }
+        let r = v.inertia().component_mul(&(self.w_last - self.w0)) - self.torque;
+        let n = col.0 * col.0 + col.1 * col.1;
+        let (rp, gp) = ((col.0 * r[0] + col.1 * r[1]) / n, (col.0 * self.gyro[0] + col.1 * self.gyro[1]) / n);
+        if rp <= 0.0 {
+            return Some(rp / self.probe);
+        }
+        // The positive root of P x^2 + G x - r = 0, x = sqrt(eta). With G < 0, eta = 0 and
+        // eta = (G / P)^2 both balance (r = 0): a total loss may read up to (G / P)^2 (0.002 to
+        // 0.007 in the unit test, under SPIN_PROBE_ETA_MIN).
+        let x = (-gp + (gp * gp + 4.0 * self.probe * rp).sqrt()) / (2.0 * self.probe);
+        Some(x * x)
+    }
+
+    pub fn is_finite(&self) -> bool {
+        let v = [self.w0, self.w_last, self.known_last, self.torque, self.gyro, self.torque_since];
+        let s = [self.probe, self.probe_since, self.speed_since, self.h_since];
+        v.iter().flat_map(|x| x.iter()).chain(s.iter()).all(|x| x.is_finite())
+    }
+}
+
 /// Eq. (5): lost thrust per rotor, f_o = -E^-1 P f_hat, with P reordering (U_phi, U_theta,
 /// U_psi, U_T) into eq. (2)'s (U_T, U_phi, U_theta, U_psi). Positive when thrust is lost.
 pub fn lost_thrust(e_inv: &nalgebra::Matrix4<f64>, f_hat: &Vector4<f64>) -> Vector4<f64> {
@@ -377,6 +491,56 @@ impl Default for Indicators {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The probe against the rigid body it is about: a spin-mode transition (rates of 1 to 4
+    /// rad/s, thrusts moving), rotor 3 probed at 1.8 N or 0.55 N (0.5 and 0.15 F_max) with an
+    /// effectiveness eta, measured every tick (1 ms steps) or every 20 (20 ms). The rotors'
+    /// gyroscopic term is the plant's (with what the probed rotor gives). Within 0.003 but for a
+    /// total loss at the small probe, which reads 0.007 (Probe::eta: (G / P)^2).
+    #[test]
+    fn the_probe_reads_what_a_failed_rotor_still_gives_from_the_body_rates() {
+        use quad_model::dynamics::{rigid_body_rhs, rk4};
+        use quad_model::mixer::{e_matrix, wrench};
+        let v = quad_model::Vehicle::default();
+        let (j, ts) = (2, 1e-3);
+        let e = e_matrix(v.l, v.d_over_b());
+        for (every, probe_thrust) in [(1, 1.8), (20, 1.8), (1, 0.55), (20, 0.55)] {
+            for eta in [0.0, 0.03, 0.1, 0.3] {
+                let mut s = SVector::<f64, 13>::zeros();
+                s[6] = 1.0;
+                s.fixed_rows_mut::<3>(10).copy_from(&Vector3::new(0.8, -1.2, 3.0));
+                let rates = |s: &SVector<f64, 13>| Vector3::new(s[10], s[11], s[12]);
+                let mut probe = Probe::default();
+                let rest0 = Vector4::new(0.2, 3.0, 0.0, 2.6);
+                probe.measured(&v, &rates(&s), v.omega_r(&rest0), j);
+                for k in 0..150 {
+                    let x = k as f64 * ts;
+                    let f = Vector4::new(
+                        0.2 * (-x / 0.04).exp(),
+                        3.0 - 0.8 * (x / 0.03).sin().abs(),
+                        probe_thrust,
+                        2.6 + 0.3 * x,
+                    );
+                    let (mut rest, mut actual) = (f, f);
+                    rest[j] = 0.0;
+                    actual[j] *= eta;
+                    let u = wrench(&v, &actual);
+                    s = rk4(|y| rigid_body_rhs(&v, &u, v.omega_r(&actual), y), &s, ts);
+                    let w = wrench(&v, &rest);
+                    probe.tick(&v, &Vector3::new(w[1], w[2], w[3]), f[j], ts);
+                    if (k + 1) % every == 0 {
+                        probe.measured(&v, &rates(&s), v.omega_r(&rest), j);
+                    }
+                }
+                let read = probe.eta(&v, (e[(1, j)], e[(2, j)])).unwrap();
+                let tol = if eta == 0.0 { 0.01 } else { 0.004 };
+                assert!((read - eta).abs() < tol, "every {every} ticks, eta {eta}: read {read}");
+                assert!(probe.is_finite());
+            }
+        }
+        // Before a window of two measurements there is nothing to read.
+        assert_eq!(Probe::default().eta(&v, (0.0, 0.2)), None);
+    }
 
     fn gains() -> ObserverGains {
         ObserverGains::paper(7.5e-3, 7.5e-3, 1.3e-2, 0.65, 4.0, 1e-4, 1e-3, 0.1, 1.0)

@@ -512,6 +512,15 @@ variable_table! { V, OWN;
         "Planned transition: only below this thrust margin, 2 F_max over the plant's weight as the altitude \
          loop found it"
     ).min(0.0),
+    SpinProbe = Variable::parameter(
+        "spin_probe",
+        SpinProbe,
+        "1",
+        0.15,
+        "ftc_mode 2 with limits and partial_losses: the spin mode entered with nothing known of the failed \
+         rotor (a flag read as total) commands it this share of F_max for 0.25 s, reads from the body rates \
+         what it still gives and flies that with its opposite matched (0: off)"
+    ).min(0.0).max(1.0),
 }
 
 static TABLE: [Variable; V::COUNT + 15] = with_vehicle(OWN);
@@ -574,6 +583,7 @@ pub fn config(io: &Store) -> Config {
         plan_window: io.real(V::PlanWindow),
         plan_horizon: io.real(V::PlanHorizon),
         plan_margin: io.real(V::PlanMargin),
+        spin_probe: io.real(V::SpinProbe),
         land_after_fault: io.boolean(V::LandAfterFault),
         max_step_ticks: io.integer(V::MaxStepTicks).max(1) as u64,
         motor_tau: io.real(V::MotorTau),

@@ -53,8 +53,10 @@ fn the_outputs_answer_the_inputs_last_set() {
     assert!((a.plant.measure().pos[2] - 1.0).abs() < 0.01);
 }
 
-/// The time from the onset to the first step over which the plant holds a command that stops
-/// the failed rotor, for a total loss of rotor 2 from t = 2 s at 20 ms steps, and the altitude drop.
+/// The time from the onset to the first step over which the plant holds the spin mode's command
+/// for the failed rotor (nothing, or its probe of spin_probe F_max = 0.15 x 3.985 N while the
+/// pair lacks 1.3 m g), for a total loss of rotor 2 from t = 2 s at 20 ms steps, and the
+/// altitude drop.
 fn reaction(reading_first: bool) -> (f64, f64) {
     let mut l = hover(H);
     let (mut first, mut z_min) = (None, f64::INFINITY);
@@ -64,7 +66,7 @@ fn reaction(reading_first: bool) -> (f64, f64) {
             l.loss[1] = 1.0;
         }
         let held = if reading_first { l.step_reading_first(t, H) } else { l.step(t, H) };
-        if k >= 100 && first.is_none() && held[1] == 0.0 {
+        if k >= 100 && first.is_none() && held[1] <= 0.15 * 3.985 + 1e-12 {
             first = Some(t - 2.0);
         }
         z_min = z_min.min(l.plant.measure().pos[2]);
@@ -75,7 +77,7 @@ fn reaction(reading_first: bool) -> (f64, f64) {
 #[test]
 fn a_fault_is_answered_one_step_after_its_onset() {
     // The loss acts over [2.00, 2.02]; the measurement of 2.02 shows it and, read after it is
-    // set, the command of 2.02 stops the rotor.
+    // set, the command of 2.02 is the spin mode's.
     let (answered, drop_answered) = reaction(false);
     assert!((answered - H).abs() < 1e-9, "reacted {answered} s after the onset");
     // A master that reads first applies the command of 2.02's tick only from 2.04.
