@@ -1185,13 +1185,11 @@ impl Controller {
         let mut delta = fdi::known_term(v, &xi, &inp.euler, inp.vel[2], w[0]);
         delta[2] += reaction / v.iz;
         // (f_mean stays over the modelled command: the ratio is of what the probe asked)
-        let fp = self.f_prod;
-        self.step_est.predict(&self.obs_gains, &fp, &u, &delta, ts);
+        self.step_est.predict(&self.obs_gains, &self.f_prod, &u, &delta, ts);
         let fd = if probing { self.f_prod_doubt.component_mul(&left) } else { self.f_prod_doubt };
         let wd = self.alloc.wrench(&fd);
         let u_doubt = Vector4::new(wd[1], wd[2], wd[3], wd[0]);
-        let fpd = self.f_prod_doubt;
-        self.step_doubt.predict(&self.obs_gains, &fpd, &u_doubt, &delta, ts);
+        self.step_doubt.predict(&self.obs_gains, &self.f_prod_doubt, &u_doubt, &delta, ts);
         self.step_ticks = self.step_ticks.saturating_add(1);
         self.observer.predict(&self.obs_gains, c, &u, &delta, ts);
     }

@@ -35,6 +35,23 @@ fn after_fault(e: &Experiment, tr: &Trace) -> (f64, bool) {
     (err, spin)
 }
 
+/// A loss of `loss` of `rotor` at 14 s in hover, F_max `f_max`, at `step`, with `extra`
+/// parameters (Real) on either side.
+fn hover_loss(
+    name: &str,
+    rotor: usize,
+    loss: f64,
+    f_max: f64,
+    step: f64,
+    extra: &[(Side, &'static str, f64)],
+) -> Experiment {
+    let mut e = Experiment::new(name, Setting::Physical, Kind::Scenario1 { rotor, t_fault: 14.0, loss });
+    e.f_max = f_max;
+    e.step = step;
+    e.extra.extend(extra.iter().map(|&(side, n, x)| (side, n, Value::Real(x))));
+    e
+}
+
 fn in_limits(e: &Experiment, m: &Metrics) {
     assert!(m.min_cmd >= 0.0 && m.max_cmd <= e.f_max, "{}: commands in [{}, {}]", e.name, m.min_cmd, m.max_cmd);
 }
@@ -111,20 +128,18 @@ fn a_loss_of_065_at_2_2_x_hover_is_flown_on_four_rotors_at_20_ms_steps() {
     // a roll limit cycle of +-10 degrees and more and the vehicle was lost.
     for rotor in 1..=4 {
         for lag in [0.0, 0.0475] {
-            let mut e = Experiment::new(
+            let e = hover_loss(
                 &format!("partial_step20_r{rotor}_lag{lag}"),
-                Setting::Physical,
-                Kind::Scenario1 { rotor, t_fault: 14.0, loss: 0.65 },
+                rotor,
+                0.65,
+                2.2 * HOVER,
+                0.02,
+                &[
+                    (Side::Plant, "motor_tau", lag),
+                    (Side::Controller, "motor_tau", lag),
+                    (Side::Controller, "comm_step", 0.02),
+                ],
             );
-            e.f_max = 2.2 * HOVER;
-            e.step = 0.02;
-            for (side, name, x) in [
-                (Side::Plant, "motor_tau", lag),
-                (Side::Controller, "motor_tau", lag),
-                (Side::Controller, "comm_step", 0.02),
-            ] {
-                e.extra.push((side, name, Value::Real(x)));
-            }
             let (tr, m) = run(&e);
             let (err, spin) = after_fault(&e, &tr);
             let n = &e.name;
@@ -207,18 +222,19 @@ fn a_spin_mode_after_the_four_rotor_mode_keeps_what_the_failed_rotor_still_gives
     // rotors, the vehicle spins up and the spin mode takes over; with the failed rotor off the
     // pair would lift 1.04 x the weight. The failed rotor and its opposite keep giving the same
     // thrust (Controller::spin_extra).
-    let mut e =
-        Experiment::new("spin_extra", Setting::Physical, Kind::Scenario1 { rotor: 3, t_fault: 14.0, loss: 0.77 });
-    e.f_max = 3.5955;
-    e.step = 0.01;
-    for (side, name, x) in [
-        (Side::Plant, "m", 0.7035),
-        (Side::Plant, "motor_tau", 0.0288),
-        (Side::Controller, "motor_tau", 0.0288),
-        (Side::Controller, "comm_step", 0.01),
-    ] {
-        e.extra.push((side, name, Value::Real(x)));
-    }
+    let e = hover_loss(
+        "spin_extra",
+        3,
+        0.77,
+        3.5955,
+        0.01,
+        &[
+            (Side::Plant, "m", 0.7035),
+            (Side::Plant, "motor_tau", 0.0288),
+            (Side::Controller, "motor_tau", 0.0288),
+            (Side::Controller, "comm_step", 0.01),
+        ],
+    );
     let (tr, m) = run(&e);
     let (err, spin) = after_fault(&e, &tr);
     let (state, f3, f1) = (tr.col("ftc_state"), tr.col("F_cmd_3"), tr.col("F_cmd_1"));
@@ -232,23 +248,20 @@ fn a_spin_mode_after_the_four_rotor_mode_keeps_what_the_failed_rotor_still_gives
 /// alone lifts 1.02 x the weight), a 30 ms lag told, at `step`, with the spin-mode probe at
 /// `probe` (0: off).
 fn near_total(rotor: usize, loss: f64, step: f64, probe: f64) -> Experiment {
-    let mut e = Experiment::new(
+    hover_loss(
         &format!("near_total_r{rotor}_loss{loss}_step{step}_probe{probe}"),
-        Setting::Physical,
-        Kind::Scenario1 { rotor, t_fault: 14.0, loss },
-    );
-    e.f_max = 2.2 * HOVER;
-    e.step = step;
-    for (side, name, x) in [
-        (Side::Plant, "m", 1.08 * 0.65),
-        (Side::Plant, "motor_tau", 0.03),
-        (Side::Controller, "motor_tau", 0.03),
-        (Side::Controller, "comm_step", step),
-        (Side::Controller, "spin_probe", probe),
-    ] {
-        e.extra.push((side, name, Value::Real(x)));
-    }
-    e
+        rotor,
+        loss,
+        2.2 * HOVER,
+        step,
+        &[
+            (Side::Plant, "m", 1.08 * 0.65),
+            (Side::Plant, "motor_tau", 0.03),
+            (Side::Controller, "motor_tau", 0.03),
+            (Side::Controller, "comm_step", step),
+            (Side::Controller, "spin_probe", probe),
+        ],
+    )
 }
 
 #[test]
@@ -474,24 +487,21 @@ fn a_heavy_vehicle_with_a_lag_not_told_raises_no_false_alarm_at_the_circles_star
 /// A total loss of `rotor` in hover at a thrust margin of 1.06 (F_max 1.06 x half the weight
 /// of a plant 8 % heavier than the controller's model), a 35 ms lag told, at `step`.
 fn low_margin(rotor: usize, step: f64, plan_window: f64) -> Experiment {
-    let mut e = Experiment::new(
-        &format!("low_margin_r{rotor}_step{step}_plan{plan_window}"),
-        Setting::Physical,
-        Kind::Scenario1 { rotor, t_fault: 14.0, loss: 1.0 },
-    );
     let m = 0.7;
-    e.f_max = 1.06 * m * 9.81 / 2.0;
-    e.step = step;
-    for (side, name, x) in [
-        (Side::Plant, "m", m),
-        (Side::Plant, "motor_tau", 0.035),
-        (Side::Controller, "motor_tau", 0.035),
-        (Side::Controller, "comm_step", step),
-        (Side::Controller, "plan_window", plan_window),
-    ] {
-        e.extra.push((side, name, Value::Real(x)));
-    }
-    e
+    hover_loss(
+        &format!("low_margin_r{rotor}_step{step}_plan{plan_window}"),
+        rotor,
+        1.0,
+        1.06 * m * 9.81 / 2.0,
+        step,
+        &[
+            (Side::Plant, "m", m),
+            (Side::Plant, "motor_tau", 0.035),
+            (Side::Controller, "motor_tau", 0.035),
+            (Side::Controller, "comm_step", step),
+            (Side::Controller, "plan_window", plan_window),
+        ],
+    )
 }
 
 #[test]
