@@ -58,6 +58,10 @@ pub struct Config {
     pub plan_horizon: f64,
     /// the transition is planned below this thrust margin, 2 F_max over the plant's weight
     pub plan_margin: f64,
+    /// the largest tilt of the spin axis in the body [rad] of the tilted spin the planned
+    /// transition may enter (control::plan::Rollout::best_entering); 0: never, and without
+    /// effect with `opposite_fraction` > 0 (the spin mode tilted throughout)
+    pub plan_tilt: f64,
     /// spin mode with limits and partial losses: entered with nothing known of the failed rotor,
     /// it commands the rotor this share of F_max for SPIN_PROBE_WINDOW and flies what it still
     /// gives (`Controller::probing`); 0: off
@@ -398,6 +402,9 @@ pub struct Controller {
     pub probe: fdi::Probe,
     /// the planned transition's last choice: the scale of the law's torque (control::plan)
     pub plan_scale: Option<f64>,
+    /// the planned transition entered the tilted spin (latched: the spin mode's law is then the
+    /// one about Schedule::planned_trims)
+    pub plan_tilted: bool,
 }
 
 impl Controller {
@@ -445,6 +452,7 @@ impl Controller {
             lags: LagFactors::new(&cfg),
             mass_at_switch: None,
             plan_scale: None,
+            plan_tilted: false,
             probe: fdi::Probe::default(),
         };
         c.tick(g, inp, Sample::Answered);
@@ -503,10 +511,20 @@ impl Controller {
                     cfg.opposite_fraction, cfg.opposite_tilt_max
                 ));
             }
+            if !(0.0..=1.0).contains(&cfg.plan_tilt) {
+                return Err(format!("plan_tilt = {} must be within [0, 1] rad", cfg.plan_tilt));
+            }
             (0..4)
                 .map(|j| {
-                    Schedule::new(v, j, &w, cfg.ts, lag, comm, r_min)
-                        .map(|s| s.tilted(v, cfg.opposite_fraction, cfg.opposite_tilt_max))
+                    Schedule::new(v, j, &w, cfg.ts, lag, comm, r_min).map(|s| {
+                        // (tilted throughout, the spin mode has no other tilted spin to enter)
+                        let plan_tilt = if cfg.opposite_fraction > 0.0 { 0.0 } else { cfg.plan_tilt };
+                        s.tilted(v, cfg.opposite_fraction, cfg.opposite_tilt_max).planned_tilt(
+                            v,
+                            control::plan::TILT_SHARE,
+                            plan_tilt,
+                        )
+                    })
                 })
                 .collect::<Result<Vec<_>, _>>()?
         } else {
@@ -982,7 +1000,8 @@ impl Controller {
             fa[j] *= left_j;
             let wa = self.alloc.wrench(&fa);
             let motor = geo.motor_states(&wp, &wa);
-            let (tau, u_t, rho) = spin::control(s, v, &sp.acc, &rot, &inp.body_rates, &motor, how == Sample::Answered);
+            let law = spin::Law { answered: how == Sample::Answered, tilted: self.plan_tilted };
+            let (tau, u_t, rho) = spin::control(s, v, &sp.acc, &rot, &inp.body_rates, &motor, law);
             u[0] = u_t;
             u[1 + geo.axis] = tau;
             // Transition: the pair's thrust at least spin_boost_thrust m g. Faster rotor spin-up
@@ -1075,6 +1094,7 @@ impl Controller {
                         hold,
                         block: control::plan::BLOCK.max(hold),
                         horizon: p.plan_horizon,
+                        tilted: self.plan_tilted,
                     };
                     let mut law = raw.map(|x| x.clamp(0.0, p.f_max));
                     law[j] = 0.0;
@@ -1090,9 +1110,16 @@ impl Controller {
                             fp[j] = 0.0;
                         }
                         let st = control::plan::Predicted::new(&inp.pos, &inp.vel, &e, &inp.body_rates, &fp);
-                        self.plan_scale = Some(ro.best(&st, &law, (2.0 * p.f_max / mass - v.g).max(0.01 * v.g)));
+                        let mut held = self.applied;
+                        held[j] = 0.0;
+                        let brake = (2.0 * p.f_max / mass - v.g).max(0.01 * v.g);
+                        let (k, tilted, cmd) = ro.best_entering(&st, &law, &held, brake);
+                        self.plan_scale = Some(k);
+                        self.plan_tilted = tilted;
+                        cmd
+                    } else {
+                        ro.scaled(&law, self.plan_scale.unwrap_or(1.0))
                     }
-                    ro.scaled(&law, self.plan_scale.unwrap_or(1.0))
                 } else {
                     raw
                 }

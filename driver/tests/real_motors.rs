@@ -530,6 +530,50 @@ fn at_a_low_thrust_margin_the_planned_transition_flies_what_the_law_alone_loses(
 }
 
 #[test]
+fn at_the_lowest_margins_the_plan_enters_the_tilted_spin() {
+    // A total loss in hover at a thrust margin of 1.014 (the plant 8.8 % heavier than the
+    // controller's model), a 13 ms lag told, 20 ms steps: the untilted spin sinks on with the
+    // pair at F_max; the plan brings the opposite rotor in (the tilted spin, which lifts with
+    // every rotor) where it predicts 2 cm less altitude error (docs/ftc_real_motors.md, section 15).
+    let m = 0.7072;
+    let fly = |rotor: usize, tilt: f64| {
+        let e = hover_loss(
+            &format!("tilted_r{rotor}_plan_tilt{tilt}"),
+            rotor,
+            1.0,
+            1.014 * m * 9.81 / 2.0,
+            0.02,
+            &[
+                (Side::Plant, "m", m),
+                (Side::Plant, "motor_tau", 0.013),
+                (Side::Controller, "motor_tau", 0.013),
+                (Side::Controller, "comm_step", 0.02),
+                (Side::Controller, "plan_tilt", tilt),
+            ],
+        );
+        let (tr, r) = run(&e);
+        (e, tr, r)
+    };
+    for rotor in 1..=4 {
+        let opposite = (rotor + 1) % 4 + 1;
+        let (_, tr, untilted) = fly(rotor, 0.0);
+        let (e, tr_t, tilted) = fly(rotor, 0.2);
+        let n = &e.name;
+        assert!(untilted.lost && untilted.max_alt_drop > 0.6, "{n}: untilted, the drop is {} m", untilted.max_alt_drop);
+        assert!(!tilted.lost && tilted.max_alt_drop < 0.45, "{n}: tilted, the drop is {} m", tilted.max_alt_drop);
+        assert_eq!(tilted.detected_rotor, rotor as i32);
+        in_limits(&e, &tilted);
+        // The opposite rotor is stopped in the untilted spin and gives thrust in the tilted one.
+        let late = |tr: &Trace| {
+            let col = tr.col(&format!("F_cmd_{opposite}"));
+            tr.time.iter().zip(col).filter(|(t, _)| **t > 20.0).map(|(_, f)| *f).fold(0.0, f64::max)
+        };
+        assert_eq!(late(&tr), 0.0, "{n}: the opposite rotor untilted");
+        assert!(late(&tr_t) > 0.05 * e.f_max, "{n}: the opposite rotor tilted gives {} N", late(&tr_t));
+    }
+}
+
+#[test]
 fn above_the_plan_margin_the_spin_mode_is_the_law_bit_for_bit() {
     // F_max 3 x hover (a margin of 1.5 after a total loss): no plan, the same commands.
     let fly = |window: f64| {

@@ -20,7 +20,7 @@ use quad_model::mixer::wrench;
 use quad_model::motor::lag_towards;
 use quad_model::Vehicle;
 
-use super::spin::{self, PairLimits, Schedule};
+use super::spin::{self, Law, PairLimits, Schedule};
 
 /// The candidates scale the law's torque about the pair's axis by these factors over the block;
 /// what a smaller torque frees goes to the thrust (1 is the law's command).
@@ -33,8 +33,15 @@ pub const BLOCK: f64 = 0.02;
 /// The longest communication step the transition is planned at [s] (the spin mode is flown up
 /// to 50 ms steps; the work of a plan grows with the step's sub-steps).
 pub const HOLD_MAX: f64 = 0.05;
-/// The longest prediction horizon (bounds the work of a tick: 4 candidates of 400 sub-steps).
+/// The longest prediction horizon (bounds the work of a tick: 8 candidates of 400 sub-steps).
 pub const HORIZON_MAX: f64 = 2.0;
+/// The tilted spin the plan may enter: the opposite rotor's largest share of the pair's mean
+/// (spin::trim's rho_max; the tilt bound, `plan_tilt`, binds first below about 12 rad/s).
+pub const TILT_SHARE: f64 = 0.15;
+/// How much less altitude error [m] the tilted spin's candidate must promise to be entered: the
+/// entry is latched and its prediction is a model's, so a tie or a few millimetres keep the
+/// untilted law (docs/ftc_real_motors.md, section 15).
+pub const TILT_GAIN: f64 = 0.02;
 
 /// What the prediction needs of the controller at this point.
 #[derive(Clone, Copy, Debug)]
@@ -64,6 +71,8 @@ pub struct Rollout<'a> {
     /// how long a candidate is held before the law takes over [s]
     pub block: f64,
     pub horizon: f64,
+    /// the law flown is the one about the tilted spin the plan may enter (Schedule::planned_tilt)
+    pub tilted: bool,
 }
 
 /// The predicted vehicle: rigid-body state (position, velocity, quaternion w x y z, body rates)
@@ -120,7 +129,15 @@ impl Rollout<'_> {
         let dp = start.x.fixed_rows::<3>(0) - st.x.fixed_rows::<3>(0);
         let dv = start.x.fixed_rows::<3>(3) - st.x.fixed_rows::<3>(3);
         let acc = self.acc + self.kp.component_mul(&dp) + self.kd.component_mul(&dv);
-        let (tau, u_t, rho) = spin::control(self.s, self.v, &acc, &st.rotation(), &w, &motor, true);
+        let (tau, u_t, rho) = spin::control(
+            self.s,
+            self.v,
+            &acc,
+            &st.rotation(),
+            &w,
+            &motor,
+            Law { answered: true, tilted: self.tilted },
+        );
         let floor = self.boost.and_then(|(f, left)| (elapsed < left).then_some(f));
         let f = spin::thrusts(geo, self.v.l, tau, u_t, rho, 0.0, 0.0, Some(PairLimits { f_max: self.f_max, floor }));
         self.limit(&f)
@@ -195,6 +212,10 @@ impl Rollout<'_> {
 
     /// The torque scale of the candidate of least predicted cost (the law's, 1, on a tie).
     pub fn best(&self, st: &Predicted, law: &Vector4<f64>, brake: f64) -> f64 {
+        self.least(st, law, brake).0
+    }
+
+    fn least(&self, st: &Predicted, law: &Vector4<f64>, brake: f64) -> (f64, f64) {
         let mut best = (1.0, self.cost(st, law, brake));
         for &k in &TORQUE_SCALES[1..] {
             let cost = self.cost(st, &self.scaled(law, k), brake);
@@ -202,7 +223,32 @@ impl Rollout<'_> {
                 best = (k, cost);
             }
         }
-        best.0
+        best
+    }
+
+    /// The candidate of least predicted cost among the law's and, where the schedule has one,
+    /// the law's about the tilted spin (its command at this point from the prediction's law;
+    /// `held` the command the plant holds): the torque scale and whether it enters the tilted
+    /// spin, and the command to apply. The untilted law's wins a tie.
+    pub fn best_entering(
+        &self,
+        st: &Predicted,
+        law: &Vector4<f64>,
+        held: &Vector4<f64>,
+        brake: f64,
+    ) -> (f64, bool, Vector4<f64>) {
+        let (k, cost) = self.least(st, law, brake);
+        if self.tilted || !self.s.plans_tilt() {
+            return (k, self.tilted, self.scaled(law, k));
+        }
+        let t = Rollout { tilted: true, ..*self };
+        let first = t.law(st, st, held, 0.0);
+        let (kt, cost_t) = t.least(st, &first, brake);
+        if cost_t + TILT_GAIN < cost {
+            (kt, true, t.scaled(&first, kt))
+        } else {
+            (k, false, self.scaled(law, k))
+        }
     }
 }
 
@@ -227,6 +273,7 @@ mod tests {
             hold: 0.02,
             block: BLOCK,
             horizon,
+            tilted: false,
         }
     }
 
@@ -246,6 +293,41 @@ mod tests {
         assert!((twice[2] - twice[0] - 0.4 * fm).abs() < 1e-12 && twice[2] == fm, "{twice:?}");
         let up = ro.scaled(&Vector4::new(0.95 * fm, 0.3, fm, 0.0), 0.0);
         assert_eq!((up[0], up[1], up[2]), (fm, 0.0, fm), "never past F_max, the failed rotor at nothing");
+    }
+
+    #[test]
+    fn the_tilted_spin_is_a_candidate_only_where_the_schedule_has_it() {
+        let v = Vehicle::default();
+        let w = SpinWeights { q_rate: 1.0, q_dir: 300.0, r_torque: 300.0 };
+        let flat = Schedule::new(&v, 1, &w, 1e-3, 0.03, 0.0, 5.5).unwrap();
+        let tilt = flat.clone().planned_tilt(&v, TILT_SHARE, 0.2);
+        assert!(!flat.plans_tilt() && tilt.plans_tilt());
+        // Spinning at 12 rad/s in the untilted hover, sinking at 0.3 m/s below the reference.
+        let (j, o) = (tilt.geometry.failed, tilt.geometry.opposite);
+        let ro = rollout(&v, &flat, 0.5);
+        let hover = ro.mass * v.g / 2.0;
+        let mut f = Vector4::repeat(hover);
+        (f[j], f[o]) = (0.0, 0.0);
+        let st = Predicted::new(
+            &Vector3::new(0.0, 0.0, 0.9),
+            &Vector3::new(0.0, 0.0, -0.3),
+            &Vector3::zeros(),
+            &Vector3::new(0.0, 0.0, 12.0 * flat.geometry.spin_sign),
+            &f,
+        );
+        let law = ro.law(&st, &st, &f, 0.0);
+        assert_eq!(law[o], 0.0, "the untilted law stops the opposite rotor");
+        // Without planned trims: the untilted candidates alone, as `best`, to the bit.
+        let (k, tilted, cmd) = ro.best_entering(&st, &law, &f, 0.5);
+        assert_eq!((k, tilted), (ro.best(&st, &law, 0.5), false));
+        assert_eq!(cmd, ro.scaled(&law, k));
+        // With them, the tilted law's command brings the opposite rotor in.
+        let rt = Rollout { s: &tilt, tilted: true, ..ro };
+        let first = rt.law(&st, &st, &f, 0.0);
+        assert!(first[o] > 0.02 * ro.f_max && first[j] == 0.0, "{first:?}");
+        // Entered, the law stays the tilted one (latched).
+        let (_, still, _) = rt.best_entering(&st, &first, &f, 0.5);
+        assert!(still);
     }
 
     #[test]

@@ -110,6 +110,9 @@ pub struct Schedule {
     /// row i: the tilted spin's trim at the i-th yaw rate of the grid (`trim`; zero with the
     /// opposite rotor stopped)
     pub trims: SMatrix<f64, N_GRID, NT>,
+    /// the same for the tilted spin the planned transition may enter (`planned_tilt`; zero
+    /// where it may not)
+    pub planned_trims: SMatrix<f64, N_GRID, NT>,
 }
 
 /// The trim of the tilted spin at one yaw rate: (p, q, n_x, n_y) of the equilibrium, the torque
@@ -337,7 +340,7 @@ impl Schedule {
                 gains.fixed_view_mut::<1, 4>(i, 0).copy_from(&k);
             }
         }
-        Ok(Schedule { geometry, gains, answered, delayed, trims: SMatrix::zeros() })
+        Ok(Schedule { geometry, gains, answered, delayed, trims: SMatrix::zeros(), planned_trims: SMatrix::zeros() })
     }
 
     /// The gain at yaw rate r (linear interpolation, clamped to the grid); `answered`: of the
@@ -357,10 +360,26 @@ impl Schedule {
         self
     }
 
-    /// The tilted spin's trim at yaw rate r (interpolated as the gain).
-    pub fn trim(&self, r: f64) -> Trim {
+    /// The schedule with the trims of the tilted spin the planned transition may enter
+    /// (control::plan): the same law about another trim.
+    pub fn planned_tilt(mut self, v: &Vehicle, rho_max: f64, tilt_max: f64) -> Self {
+        for i in 0..N_GRID {
+            self.planned_trims.set_row(i, &trim(v, &self.geometry, grid_rate(i), rho_max, tilt_max).transpose());
+        }
+        self
+    }
+
+    /// Whether the planned transition may enter a tilted spin.
+    pub fn plans_tilt(&self) -> bool {
+        self.planned_trims.iter().any(|&x| x != 0.0)
+    }
+
+    /// The tilted spin's trim at yaw rate r (interpolated as the gain); `planned`: the one the
+    /// planned transition entered.
+    pub fn trim(&self, r: f64, planned: bool) -> Trim {
         let (i, f) = grid_point(r);
-        (self.trims.row(i) * (1.0 - f) + self.trims.row(i + 1) * f).transpose()
+        let t = if planned { &self.planned_trims } else { &self.trims };
+        (t.row(i) * (1.0 - f) + t.row(i + 1) * f).transpose()
     }
 }
 
@@ -376,6 +395,15 @@ fn grid_point(r: f64) -> (usize, f64) {
     (i, x - i as f64)
 }
 
+/// Which of a schedule's designs a tick flies.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Law {
+    /// the command answers its own measurement (`Schedule::gain`)
+    pub answered: bool,
+    /// about the tilted spin the planned transition entered (`Schedule::trim`)
+    pub tilted: bool,
+}
+
 /// One tick of the spin controller: the torque about the pair's axis, the collective thrust and
 /// the opposite rotor's share of the pair's mean. `acc` is the desired acceleration with gravity
 /// (world frame) from the position loop, `rot` the body-to-world rotation, `w` the body rates,
@@ -389,16 +417,16 @@ pub fn control(
     rot: &nalgebra::Matrix3<f64>,
     w: &Vector3<f64>,
     motor: &[f64; 3],
-    answered: bool,
+    law: Law,
 ) -> (f64, f64, f64) {
     let n_world = acc.normalize();
     let n = rot.transpose() * n_world;
-    let t = s.trim(w[2]);
+    let t = s.trim(w[2], law.tilted);
     #[rustfmt::skip]
     let x = SVector::<f64, NZ>::from_column_slice(&[
         w[0] - t[0], w[1] - t[1], n[0] - t[2], n[1] - t[3], motor[0], motor[1] - t[4], motor[2],
     ]);
-    let tau = -(s.gain(w[2], answered) * x)[0];
+    let tau = -(s.gain(w[2], law.answered) * x)[0];
     // Thrust: the desired force projected on the thrust axis; tilted by n_z in the trim, the
     // thrust axis gives n_z of it along the spin axis.
     let nz2 = 1.0 - t[2] * t[2] - t[3] * t[3];

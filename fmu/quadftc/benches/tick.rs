@@ -47,7 +47,8 @@ fn bench_tick(cr: &mut Criterion) {
         g.bench_function(name, |b| b.iter(|| black_box(c.tick(black_box(&gains), black_box(&inp), Sample::Held))));
     }
     // The first tick of the spin mode at a thrust margin of 1.06 with a 35 ms lag told: the
-    // transition is planned (control::plan, four candidates flown 0.8 s ahead). Each iteration
+    // transition is planned (control::plan: eight candidates flown 0.8 s ahead, four of the
+    // untilted law and four of the tilted spin it may enter). Each iteration
     // ticks a fresh copy, so that every one is inside the plan's window.
     let (c0, gains, inp) = controller_with(2, Some(1), |io| {
         io.set_real(V::FMax, 1.06 * 0.65 * 9.81 / 2.0);

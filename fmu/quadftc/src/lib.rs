@@ -493,7 +493,7 @@ variable_table! { V, OWN;
         "plan_window",
         PlanWindow,
         "s",
-        1.0,
+        2.0,
         "ftc_mode 2 with limits and motor_tau told: how long after the switch the transition is planned by \
          rollout at a low thrust margin (0: the spin-mode law alone)"
     ).min(0.0),
@@ -520,6 +520,15 @@ variable_table! { V, OWN;
         "ftc_mode 2 with limits and partial_losses: the spin mode entered with nothing known of the failed \
          rotor (a flag read as total) commands it this share of F_max for 0.25 s, reads from the body rates \
          what it still gives and flies that with its opposite matched (0: off)"
+    ).min(0.0).max(1.0),
+    PlanTilt = Variable::parameter(
+        "plan_tilt",
+        PlanTilt,
+        "rad",
+        0.2,
+        "Planned transition: the largest tilt of the spin axis in the body of the tilted spin (the opposite \
+         rotor on) that the plan may enter where it predicts at least 2 cm less altitude error (0: never; no \
+         effect with opposite_fraction > 0)"
     ).min(0.0).max(1.0),
 }
 
@@ -583,6 +592,7 @@ pub fn config(io: &Store) -> Config {
         plan_window: io.real(V::PlanWindow),
         plan_horizon: io.real(V::PlanHorizon),
         plan_margin: io.real(V::PlanMargin),
+        plan_tilt: io.real(V::PlanTilt),
         spin_probe: io.real(V::SpinProbe),
         land_after_fault: io.boolean(V::LandAfterFault),
         max_step_ticks: io.integer(V::MaxStepTicks).max(1) as u64,
