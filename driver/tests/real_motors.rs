@@ -285,10 +285,11 @@ fn a_near_total_loss_read_as_total_is_flown_with_what_the_rotor_still_gives() {
         assert!(on, "{n}: rotors {rotor} and its opposite on in the spin mode");
         in_limits(&e, &m);
     }
-    // At 1 ms steps, a 0.95 loss.
+    // At 1 ms steps, a 0.95 loss: unprobed, the pair alone (with the plan's tilted spin, which
+    // lifts it from 0.48 m: docs/ftc_real_motors.md, section 15) sinks 0.33 m, probed 0.12 m.
     let (_, m) = run(&near_total(2, 0.95, 0.001, 0.15));
     let (_, off) = run(&near_total(2, 0.95, 0.001, 0.0));
-    assert!(m.max_alt_drop < 0.2 && off.max_alt_drop > 0.4, "{} m against {} m", m.max_alt_drop, off.max_alt_drop);
+    assert!(m.max_alt_drop < 0.2 && off.max_alt_drop > 0.3, "{} m against {} m", m.max_alt_drop, off.max_alt_drop);
 }
 
 #[test]
