@@ -514,11 +514,11 @@ impl Controller {
             if !(0.0..=1.0).contains(&cfg.plan_tilt) {
                 return Err(format!("plan_tilt = {} must be within [0, 1] rad", cfg.plan_tilt));
             }
+            // (tilted throughout, the spin mode has no other tilted spin to enter)
+            let plan_tilt = if cfg.opposite_fraction > 0.0 { 0.0 } else { cfg.plan_tilt };
             (0..4)
                 .map(|j| {
                     Schedule::new(v, j, &w, cfg.ts, lag, comm, r_min).map(|s| {
-                        // (tilted throughout, the spin mode has no other tilted spin to enter)
-                        let plan_tilt = if cfg.opposite_fraction > 0.0 { 0.0 } else { cfg.plan_tilt };
                         s.tilted(v, cfg.opposite_fraction, cfg.opposite_tilt_max).planned_tilt(
                             v,
                             control::plan::TILT_SHARE,

@@ -354,19 +354,24 @@ impl Schedule {
     /// The schedule with the tilted spin's trims (`trim`) at the grid's rates themselves (below
     /// r_min the gain is that of r_min, the trim that of the rate).
     pub fn tilted(mut self, v: &Vehicle, rho_max: f64, tilt_max: f64) -> Self {
-        for i in 0..N_GRID {
-            self.trims.set_row(i, &trim(v, &self.geometry, grid_rate(i), rho_max, tilt_max).transpose());
-        }
+        self.trims = self.trim_table(v, rho_max, tilt_max);
         self
     }
 
     /// The schedule with the trims of the tilted spin the planned transition may enter
     /// (control::plan): the same law about another trim.
     pub fn planned_tilt(mut self, v: &Vehicle, rho_max: f64, tilt_max: f64) -> Self {
-        for i in 0..N_GRID {
-            self.planned_trims.set_row(i, &trim(v, &self.geometry, grid_rate(i), rho_max, tilt_max).transpose());
-        }
+        self.planned_trims = self.trim_table(v, rho_max, tilt_max);
         self
+    }
+
+    /// The trims at the grid's rates (row i at the i-th rate).
+    fn trim_table(&self, v: &Vehicle, rho_max: f64, tilt_max: f64) -> SMatrix<f64, N_GRID, NT> {
+        let mut t = SMatrix::<f64, N_GRID, NT>::zeros();
+        for i in 0..N_GRID {
+            t.set_row(i, &trim(v, &self.geometry, grid_rate(i), rho_max, tilt_max).transpose());
+        }
+        t
     }
 
     /// Whether the planned transition may enter a tilted spin.
