@@ -72,6 +72,8 @@ pub struct Config {
     /// and the yaw loop's command is shaped so that drag and reaction together give the torque
     /// asked for (`yaw_reaction_time`).
     pub rotor_reaction: bool,
+    /// Raw jumps of the references are flown as a bounded motion (control::shape)
+    pub shape_references: bool,
 }
 
 impl Config {
@@ -218,4 +220,6 @@ pub struct Gains {
     /// for spin_boost [s] after the switch (its torque keeps priority)
     pub spin_boost: f64,
     pub spin_boost_thrust: f64,
+    /// the reference shaper's limits (control::shape)
+    pub shape: crate::control::ShapeLimits,
 }

@@ -85,6 +85,15 @@ impl Design {
         if !(cfg.ts.is_finite() && cfg.ts > 0.0) {
             return Err(format!("the sample time Ts = {} is not a positive number", cfg.ts));
         }
+        if cfg.thrust_limits && cfg.f_max.partial_cmp(&v.hover_thrust()) != Some(std::cmp::Ordering::Greater) {
+            return Err(format!(
+                "F_max = {:.4} N is not above the hover thrust m g / 4 = {:.4} N: four rotors cannot lift the vehicle \
+                 (F_max is one rotor's largest thrust; m = {:.4} kg)",
+                cfg.f_max,
+                v.hover_thrust(),
+                v.m
+            ));
+        }
         let alloc = Allocation::new(v.l, v.d_over_b())
             .ok_or_else(|| format!("the allocation matrix is singular (L = {}, d/b = {})", v.l, v.d_over_b()))?;
         let [lambda, alpha, l_k, s_max, k_max] = cfg.obs;

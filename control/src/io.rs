@@ -45,17 +45,27 @@ pub struct Outputs {
 pub enum Event {
     None,
     /// `four_rotor`: handled in the four-rotor mode (a partial loss)
+    /// `near_max`: the rotor was commanded near the controller's F_max (command, F_max [N]):
+    /// what a plant of a lower F_max reads as a loss
     Detected {
         rotor: usize,
         level: f64,
         reconfigured: bool,
         four_rotor: bool,
+        near_max: Option<(f64, f64)>,
     },
     /// From the four-rotor mode to the spin mode: what remains of `rotor` cannot hold the
     /// vehicle (`eta` the estimated remaining effectiveness)
     Escalated {
         rotor: usize,
         eta: f64,
+    },
+    /// A reading beyond what a rotor can lose (fdi::diagnose: LEVEL_PLAUSIBLE, LOE_PLAUSIBLE):
+    /// not a failure but a model or wiring inconsistent with the plant. The run's first only.
+    Inconsistent {
+        rotor: usize,
+        level: f64,
+        loe: f64,
     },
 }
 

@@ -24,6 +24,7 @@ pub mod control;
 pub mod design;
 pub mod fdi;
 pub mod io;
+pub mod plausibility;
 pub mod state;
 pub mod supervisor;
 #[cfg(test)]
@@ -223,11 +224,21 @@ impl Controller {
     pub fn tick(&mut self, g: &Gains, inp: &Inputs, how: Sample) -> Event {
         let (cfg, d, s) = (&self.cfg, &*self.design, &mut self.state);
         let t = s.ticks as f64 * cfg.ts;
-        let inp = &measured(cfg, inp);
         let fresh = how != Sample::Held;
+        let inp = &measured(cfg, inp);
+        // The references as flown: raw jumps shaped to what the vehicle can follow.
+        let shaped = if cfg.shape_references { s.shaper.shape(&g.shape, inp, fresh, cfg.ts) } else { *inp };
+        let inp = &shaped;
         let obs = observe::correct(cfg, d, s, g, inp, fresh);
-        let flagged = fdi::diagnose(cfg, d, s, g, &obs, fresh);
-        let event = supervisor::supervise(cfg, d, s, g, &obs, flagged, t);
+        if fresh && s.indicators.failed.is_none() {
+            let (v, h) = (&cfg.vehicle, s.last_step_ticks.max(1) as f64 * cfg.ts);
+            s.plausibility.measured(inp, h, obs.f_prod.sum(), v.m, v.g, !cfg.body_rates_from_euler);
+        }
+        let (flagged, doubt) = fdi::diagnose(cfg, d, s, g, &obs, fresh, t);
+        let event = match supervisor::supervise(cfg, d, s, g, &obs, flagged, t) {
+            Event::None => doubt,
+            ev => ev,
+        };
         fdi::probe::learn(cfg, d, s, inp, &obs.f_prod, t, fresh);
         let (reconf, partial) = (s.supervisor.reconfigured(), s.supervisor.partial());
         let handled = reconf.is_some() || partial.is_some();

@@ -5,7 +5,7 @@ use nalgebra::Vector4;
 use serde::{Deserialize, Serialize};
 
 use crate::config::{Config, Gains};
-use crate::control::{plan, Asmc, PositionPid, SecondOrderFilter};
+use crate::control::{plan, Asmc, PositionPid, SecondOrderFilter, Shaper};
 use crate::design::Design;
 use crate::fdi::{self, observer_y, Indicators, Observer, StepResidual};
 use crate::io::{Inputs, Outputs};
@@ -74,6 +74,12 @@ pub struct State {
     /// the planned transition entered the tilted spin (latched: the spin mode's law is then the
     /// one about Schedule::planned_trims)
     pub plan_tilted: bool,
+    /// the reference shaper (control::shape)
+    pub shaper: Shaper,
+    /// the time of the last reading beyond what a rotor can lose (fdi::diagnose)
+    pub implausible_at: Option<f64>,
+    /// the plausibility checks of the inputs (plausibility)
+    pub plausibility: crate::plausibility::Plausibility,
 }
 
 impl State {
@@ -113,6 +119,9 @@ impl State {
             probe: fdi::Probe::default(),
             plan_scale: None,
             plan_tilted: false,
+            shaper: Shaper::default(),
+            implausible_at: None,
+            plausibility: Default::default(),
         }
     }
 
@@ -198,6 +207,12 @@ impl State {
             && self.step_est.is_finite()
             && self.step_doubt.is_finite()
             && self.probe.is_finite();
+        if !self.shaper.is_finite()
+            || !self.plausibility.is_finite()
+            || self.implausible_at.is_some_and(|t| !t.is_finite())
+        {
+            return Err("a state of the reference shaper is not finite".into());
+        }
         if !finite_motor
             || !self.yaw_drag.is_finite()
             || !(0.0..=1.0).contains(&self.eta)

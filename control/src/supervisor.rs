@@ -129,6 +129,10 @@ pub const SPIN_PROBE_WAIT: f64 = 0.1;
 /// ... and flies what the rotor gives (spin_extra) if its effectiveness reads at least this.
 pub const SPIN_PROBE_ETA_MIN: f64 = 0.02;
 
+/// A flagged rotor commanded above this share of F_max: the flag may be a plant whose F_max is
+/// lower than the controller's (the log says so).
+pub const NEAR_MAX: f64 = 0.85;
+
 /// The supervise stage: the mode after this tick's flag (`flagged`) and, in the four-rotor
 /// mode, whether four rotors still hold the vehicle; returns what the log reports.
 pub fn supervise(
@@ -161,11 +165,13 @@ pub fn supervise(
             s.supervisor.on_flag(j, cfg.ftc, t);
             s.probe.armed = true;
         }
+        let cmd = s.cmd_prev[j];
         event = Event::Detected {
             rotor: j,
             level: s.indicators.level[j],
             reconfigured: s.supervisor.reconfigured().is_some(),
             four_rotor: s.supervisor.partial().is_some(),
+            near_max: (cfg.thrust_limits && cmd >= NEAR_MAX * cfg.f_max).then_some((cmd, cfg.f_max)),
         };
     }
     if let Some(j) = s.supervisor.partial() {
@@ -252,16 +258,28 @@ mod tests {
             let mut s = State::new(&cfg, &g, &testing::hover());
             s.indicators.level[2] = 0.5;
             let ev = supervise(&cfg, d, &mut s, &g, &observed(Vector4::new(0.0, 0.0, 0.4, 0.0)), Some(2), 1.0);
-            assert_eq!(ev, Event::Detected { rotor: 2, level: 0.5, reconfigured: false, four_rotor: true });
+            assert_eq!(
+                ev,
+                Event::Detected { rotor: 2, level: 0.5, reconfigured: false, four_rotor: true, near_max: None }
+            );
             assert_eq!(s.supervisor.partial(), Some(2));
             assert!((s.eta - 0.6).abs() < 1e-12 && !s.probe.armed);
             // eq. (5)'s level past d_T and the torque estimate past total_level: a total loss
             let mut s = State::new(&cfg, &g, &testing::hover());
             s.indicators.level[0] = 0.9;
             let ev = supervise(&cfg, d, &mut s, &g, &observed(Vector4::new(1.3, 0.0, 0.0, 0.0)), Some(0), 1.0);
-            assert_eq!(ev, Event::Detected { rotor: 0, level: 0.9, reconfigured: true, four_rotor: false });
+            assert_eq!(
+                ev,
+                Event::Detected { rotor: 0, level: 0.9, reconfigured: true, four_rotor: false, near_max: None }
+            );
             assert_eq!(s.supervisor.reconfigured(), Some(0));
-            assert!(s.probe.armed);
+            assert!(s.probe.armed); // a rotor commanded near F_max when flagged: the log can name an F_max mismatch
+            let mut s = State::new(&cfg, &g, &testing::hover());
+            (s.indicators.level[0], s.cmd_prev[0]) = (0.9, 0.9 * cfg.f_max);
+            let ev = supervise(&cfg, d, &mut s, &g, &observed(Vector4::new(1.3, 0.0, 0.0, 0.0)), Some(0), 1.0);
+            assert!(
+                matches!(ev, Event::Detected { near_max: Some((c, f)), .. } if c == 0.9 * cfg.f_max && f == cfg.f_max)
+            );
         }
 
         #[test]

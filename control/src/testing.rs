@@ -38,6 +38,7 @@ pub fn config() -> Config {
         spin_aug_r_min: 5.5,
         partial_losses: true,
         rotor_reaction: true,
+        shape_references: true,
     }
 }
 
@@ -83,6 +84,15 @@ pub fn gains(cfg: &Config) -> Gains {
         },
         spin_boost: 0.2,
         spin_boost_thrust: 1.25,
+        shape: crate::control::ShapeLimits {
+            speed: 2.0,
+            accel: 2.0,
+            jerk: 8.0,
+            climb: 1.0,
+            sink: 0.5,
+            yaw_rate: 1.0,
+            jump: 0.05,
+        },
     }
 }
 

@@ -567,6 +567,9 @@ impl<M: Model, D: Dialect> Instance<M, D> {
         if parameter {
             self.store.parameters_changed();
         }
+        if input {
+            self.store.inputs_changed();
+        }
         if matches!(self.state, State::Instantiated | State::InitializationMode) || input {
             self.dirty = true;
         }

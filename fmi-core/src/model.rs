@@ -386,6 +386,9 @@ pub struct Store {
     /// not part of an FMU state's bytes (a deserialized store starts again at 0).
     #[serde(skip)]
     parameters_set: u64,
+    /// Counts the setter calls that set an input (see [`Store::inputs_version`]).
+    #[serde(default)]
+    inputs_set: u64,
 }
 
 impl PartialEq for Store {
@@ -405,6 +408,7 @@ impl Store {
             booleans: vec![false; n],
             strings: vec![CString::default(); n],
             parameters_set: 0,
+            inputs_set: 0,
         };
         for v in vars {
             let i = v.vr as usize;
@@ -424,6 +428,16 @@ impl Store {
     #[inline]
     pub fn parameters_version(&self) -> u64 {
         self.parameters_set
+    }
+    /// The number of setter calls that set an input since instantiation: 0 before the first
+    /// step means that the master never set one (every input is its start value).
+    #[inline]
+    pub fn inputs_version(&self) -> u64 {
+        self.inputs_set
+    }
+    /// Marks the inputs set (the setters do; a model's own tests may).
+    pub fn inputs_changed(&mut self) {
+        self.inputs_set = self.inputs_set.wrapping_add(1);
     }
     /// Marks the parameters changed (the setters do; a model's own tests may).
     pub fn parameters_changed(&mut self) {

@@ -8,11 +8,13 @@ pub mod filter;
 pub mod plan;
 pub mod position;
 pub mod references;
+pub mod shape;
 pub mod spin;
 
 pub use asmc::{Asmc, AsmcGains};
 pub use filter::SecondOrderFilter;
 pub use position::{PositionGains, PositionPid};
+pub use shape::{ShapeLimits, Shaper};
 
 /// The angle in [-pi, pi).
 pub fn wrap_pi(a: f64) -> f64 {

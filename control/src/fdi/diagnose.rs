@@ -4,9 +4,21 @@
 use super::observe::Observed;
 use crate::config::{Gains, PartialRule, PARTIAL_CONFIRM_STEPS};
 use crate::design::Design;
+use crate::io::Event;
 use crate::state::State;
 
-/// The rotor flagged at this tick, if any (`fresh`: a new measurement).
+/// Beyond these a reading is not a rotor's loss, which is at most its whole thrust (1), plus
+/// the estimates' transient overshoot: at real total losses eq. (5)'s level reads up to 1.15 at
+/// the flag and the torque estimate up to 1.65 (2 ms steps; 300 campaign flights of seeds 3
+/// and 4). A wiring or model error reads so (angles fed in degrees: 1275).
+pub const LEVEL_PLAUSIBLE: f64 = 1.8;
+pub const LOE_PLAUSIBLE: f64 = 2.5;
+/// After an implausible reading no rotor is flagged for this long [s]: the transient that
+/// gave it passes through the thresholds on its way up and down.
+pub const IMPLAUSIBLE_HOLD: f64 = 0.2;
+
+/// The rotor flagged at this tick, if any (`fresh`: a new measurement, `t` the time since the
+/// start), and the first implausible reading of the run (Event::Inconsistent).
 pub fn diagnose(
     cfg: &crate::Config,
     d: &Design,
@@ -14,7 +26,45 @@ pub fn diagnose(
     g: &Gains,
     obs: &Observed,
     fresh: bool,
-) -> Option<usize> {
+    t: f64,
+) -> (Option<usize>, Event) {
+    let event = if fresh && s.indicators.failed.is_none() { implausible(s, g, obs, t) } else { Event::None };
+    // Inputs in the wrong units or frame (plausibility) make every reading meaningless: no flag.
+    let miswired = s.plausibility.raised & (crate::plausibility::DEGREES | crate::plausibility::Z_DOWN) != 0;
+    let held = miswired || s.implausible_at.is_some_and(|t0| t - t0 < IMPLAUSIBLE_HOLD);
+    (if held { hold(s, g, obs, fresh) } else { flag(cfg, d, s, g, obs, fresh) }, event)
+}
+
+/// Records a reading beyond LEVEL_PLAUSIBLE or LOE_PLAUSIBLE at a fresh measurement (between
+/// two the estimates run on a held one: at long steps eq. 5's level swings past 1.8 within a
+/// healthy step, so there only the torque estimate, from the step residual, is judged); the
+/// run's first is reported.
+fn implausible(s: &mut State, g: &Gains, obs: &Observed, t: f64) -> Event {
+    let level = |i: usize| obs.f_o[i] / obs.f_prod[i].max(g.rule.cmd_floor);
+    let beyond = |i: usize| (!obs.long_steps && level(i) > LEVEL_PLAUSIBLE) || obs.loe[i] > LOE_PLAUSIBLE;
+    let Some(j) = (0..4).find(|&i| beyond(i)) else {
+        return Event::None;
+    };
+    let first = s.implausible_at.is_none();
+    s.implausible_at = Some(t);
+    if first {
+        Event::Inconsistent { rotor: j, level: level(j), loe: obs.loe[j] }
+    } else {
+        Event::None
+    }
+}
+
+/// While an implausible reading is recent: the levels are updated, but nothing is counted.
+fn hold(s: &mut State, g: &Gains, obs: &Observed, fresh: bool) -> Option<usize> {
+    s.indicators.update(&g.rule, &obs.f_o, &obs.f_prod, &[false; 4], fresh, &[false; 4]);
+    s.indicators.count = [0; 4];
+    s.indicators.fresh = [0; 4];
+    s.partial_count = [0; 4];
+    None
+}
+
+/// The rotor flagged at this tick by eq. (5) or the partial-loss rule.
+fn flag(cfg: &crate::Config, d: &Design, s: &mut State, g: &Gains, obs: &Observed, fresh: bool) -> Option<usize> {
     let at_max: [bool; 4] =
         if cfg.thrust_limits { s.cmd_prev.map(|f| f >= d.regime.at_max).into() } else { [false; 4] };
     let pr = &g.partial;
@@ -75,15 +125,15 @@ mod tests {
         let mut s = State::new(&cfg, &g, &testing::hover());
         let obs = observed(Vector4::new(0.0, 0.5, 0.0, 0.0), s.f_prod);
         for k in 1..g.partial.n_ticks {
-            assert_eq!(diagnose(&cfg, d, &mut s, &g, &obs, true), None, "tick {k}");
+            assert_eq!(diagnose(&cfg, d, &mut s, &g, &obs, true, 0.0).0, None, "tick {k}");
         }
         // a tick below the level starts the count again
         let low = observed(Vector4::new(0.0, 0.2, 0.0, 0.0), s.f_prod);
-        assert_eq!(diagnose(&cfg, d, &mut s, &g, &low, true), None);
+        assert_eq!(diagnose(&cfg, d, &mut s, &g, &low, true, 0.0).0, None);
         for _ in 1..g.partial.n_ticks {
-            assert_eq!(diagnose(&cfg, d, &mut s, &g, &obs, true), None);
+            assert_eq!(diagnose(&cfg, d, &mut s, &g, &obs, true, 0.0).0, None);
         }
-        assert_eq!(diagnose(&cfg, d, &mut s, &g, &obs, true), Some(1));
+        assert_eq!(diagnose(&cfg, d, &mut s, &g, &obs, true, 0.0).0, Some(1));
         assert_eq!((s.indicators.failed, s.indicators.flag), (Some(1), [false, true, false, false]));
     }
 
@@ -97,11 +147,43 @@ mod tests {
         let mut s = State::new(&cfg, &g, &testing::hover());
         let obs = observed(Vector4::new(0.0, 0.5, 0.0, 0.0), s.f_prod);
         for _ in 0..2 * g.partial.n_ticks {
-            assert_eq!(diagnose(&cfg, &d, &mut s, &g, &obs, true), None);
+            assert_eq!(diagnose(&cfg, &d, &mut s, &g, &obs, true, 0.0).0, None);
         }
         // eq. (5): the lost thrust over the modelled one past d_T
         let mut lost = obs;
         lost.f_o[2] = 0.9 * s.f_prod[2];
-        assert_eq!(diagnose(&cfg, &d, &mut s, &g, &lost, true), Some(2));
+        assert_eq!(diagnose(&cfg, &d, &mut s, &g, &lost, true, 0.0).0, Some(2));
+    }
+
+    #[test]
+    fn a_reading_beyond_what_a_rotor_can_lose_is_an_inconsistency_not_a_flag() {
+        let cfg = testing::config();
+        let (g, d) = (testing::gains(&cfg), testing::design());
+        let mut s = State::new(&cfg, &g, &testing::hover());
+        // eq. (5)'s level 2.05 on rotor 2 (a raw reference step read so before shaping)
+        let mut obs = observed(Vector4::new(0.0, 0.9, 0.0, 0.0), s.f_prod);
+        obs.f_o[1] = 2.05 * s.f_prod[1];
+        let (flag, ev) = diagnose(&cfg, d, &mut s, &g, &obs, true, 1.0);
+        assert_eq!(flag, None);
+        assert!(matches!(ev, Event::Inconsistent { rotor: 1, level, .. } if (level - 2.05).abs() < 1e-9), "{ev:?}");
+        // reported once; for IMPLAUSIBLE_HOLD no rotor is flagged, even by a plausible reading
+        let plausible = observed(Vector4::new(0.0, 0.9, 0.0, 0.0), s.f_prod);
+        let mut lost = plausible;
+        lost.f_o[1] = 0.9 * s.f_prod[1];
+        assert_eq!(diagnose(&cfg, d, &mut s, &g, &obs, true, 1.001), (None, Event::None));
+        for k in 0..190 {
+            let t = 1.01 + k as f64 * 1e-3;
+            assert_eq!(diagnose(&cfg, d, &mut s, &g, &lost, true, t), (None, Event::None), "t = {t}");
+        }
+        // after it, a reading within bounds flags as before
+        let mut flagged = None;
+        for k in 0..20 {
+            flagged = flagged.or(diagnose(&cfg, d, &mut s, &g, &lost, true, 1.21 + k as f64 * 1e-3).0);
+        }
+        assert_eq!(flagged, Some(1));
+        // the torque estimate's bound
+        let mut s = State::new(&cfg, &g, &testing::hover());
+        let big = observed(Vector4::new(0.0, 0.0, 3.0, 0.0), s.f_prod);
+        assert!(matches!(diagnose(&cfg, d, &mut s, &g, &big, true, 0.5).1, Event::Inconsistent { rotor: 2, .. }));
     }
 }

@@ -15,7 +15,7 @@ mod diagnose;
 pub mod observe;
 pub mod probe;
 
-pub use diagnose::diagnose;
+pub use diagnose::{diagnose, IMPLAUSIBLE_HOLD, LEVEL_PLAUSIBLE, LOE_PLAUSIBLE};
 pub use observe::observer_y;
 
 pub type V8 = SVector<f64, 8>;

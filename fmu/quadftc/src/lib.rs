@@ -10,10 +10,10 @@ use fmi_core::fmt::{Num, Time};
 use fmi_core::{Category, Log, Model, ModelError, ModelInfo, Start, Store, Type, Variable};
 use nalgebra::{Vector3, Vector4};
 use quad_control::control::spin::SpinWeights;
-use quad_control::control::{AsmcGains, PositionGains};
+use quad_control::control::{AsmcGains, PositionGains, ShapeLimits};
 use quad_control::fdi::IndicatorRule;
 use quad_control::supervisor::FtcMode;
-use quad_control::{Config, Controller, Event, Gains, Inputs, PartialRule};
+use quad_control::{plausibility, Config, Controller, Event, Gains, Inputs, PartialRule};
 use quad_fmu_common::{
     count_inputs, count_knowns, initial_outputs_depend_on, inputs_of, knowns, outputs_depend_on, read_vehicle,
     variable_table, with_vehicle,
@@ -531,6 +531,36 @@ variable_table! { V, OWN;
          rotor on) that the plan may enter where it predicts at least 2 cm less altitude error (0: never; no \
          effect with opposite_fraction > 0)"
     ).min(0.0).max(1.0),
+    ShapeReferences = Variable::typed_parameter(
+        "shape_references",
+        ShapeReferences,
+        Type::Boolean,
+        Start::Boolean(true),
+        "Fly a jump of x_ref .. psi_ref (a raw step) as a motion within ref_speed, ref_accel, ref_jerk"
+    ),
+    RefSpeed = Variable::parameter("ref_speed", RefSpeed, "m/s", 2.0, "Shaped references: horizontal speed")
+        .tunable()
+        .min(0.01),
+    RefAccel = Variable::parameter("ref_accel", RefAccel, "m/s2", 2.0, "Shaped references: acceleration")
+        .tunable()
+        .min(0.01),
+    RefJerk = Variable::parameter("ref_jerk", RefJerk, "m/s3", 8.0, "Shaped references: jerk").tunable().min(0.01),
+    RefClimb = Variable::parameter("ref_climb", RefClimb, "m/s", 1.0, "Shaped references: climb rate")
+        .tunable()
+        .min(0.01),
+    RefSink = Variable::parameter("ref_sink", RefSink, "m/s", 0.5, "Shaped references: sink rate")
+        .tunable()
+        .min(0.01),
+    RefYawRate = Variable::parameter("ref_yaw_rate", RefYawRate, "rad/s", 1.0, "Shaped references: yaw rate")
+        .tunable()
+        .min(0.01),
+    RefJump = Variable::parameter(
+        "ref_jump",
+        RefJump,
+        "1",
+        0.05,
+        "Shaped references: the smallest jump shaped [m, rad] (beyond the feed-forward velocity)"
+    ).tunable().min(0.0),
 }
 
 static TABLE: [Variable; V::COUNT + 15] = with_vehicle(OWN);
@@ -607,6 +637,7 @@ pub fn config(io: &Store) -> Config {
         spin_aug_r_min: io.real(V::SpinAugRMin),
         partial_losses: io.boolean(V::PartialLosses),
         rotor_reaction: io.boolean(V::RotorReaction),
+        shape_references: io.boolean(V::ShapeReferences),
     }
 }
 
@@ -658,6 +689,15 @@ pub fn gains(io: &Store, cfg: &Config) -> Gains {
         },
         spin_boost: io.real(V::SpinBoost),
         spin_boost_thrust: io.real(V::SpinBoostThrust),
+        shape: ShapeLimits {
+            speed: io.real(V::RefSpeed),
+            accel: io.real(V::RefAccel),
+            jerk: io.real(V::RefJerk),
+            climb: io.real(V::RefClimb),
+            sink: io.real(V::RefSink),
+            yaw_rate: io.real(V::RefYawRate),
+            jump: io.real(V::RefJump),
+        },
     }
 }
 
@@ -691,6 +731,69 @@ pub struct QuadFtc {
     /// of the binding's step). Not serialized: a restored model reads them again.
     #[serde(skip)]
     gains: Option<(u64, Gains)>,
+    /// the plausibility warnings logged so far (bits: quad_control::plausibility's causes,
+    /// NO_INPUTS, LONG_STEP), each once per run
+    #[serde(default)]
+    reported: u8,
+}
+
+/// Warning bits beside the controller's plausibility causes.
+const NO_INPUTS: u8 = 64;
+const LONG_STEP: u8 = 128;
+/// The longest communication step the tests and campaigns fly [s].
+pub const TESTED_STEP: f64 = 0.02;
+
+/// Logs each new plausibility warning once: the controller's causes, inputs never set before
+/// the first step, a communication step beyond the tested range.
+fn warn_doubts(reported: &mut u8, c: &Controller, io: &Store, h: f64, log: &mut Log) {
+    let p = &c.state.plausibility;
+    let mut new = p.raised & !*reported;
+    if io.inputs_version() == 0 && *reported & NO_INPUTS == 0 {
+        new |= NO_INPUTS;
+    }
+    if h > TESTED_STEP * (1.0 + 1e-9) && *reported & LONG_STEP == 0 {
+        new |= LONG_STEP;
+    }
+    if new == 0 {
+        return;
+    }
+    *reported |= new;
+    let (f, t) = (log.call(), Time(c.state.elapsed));
+    if new & plausibility::DEGREES != 0 {
+        log.warning(format_args!(
+            "{f}: phi, theta: at {t} s after the start roll or pitch changes {} times what phi_dot, theta_dot \
+             integrate to, or beyond a turn: are the angles (or their rates) in degrees? The inputs are rad, rad/s",
+            Num(p.value[0])
+        ));
+    }
+    if new & plausibility::Z_DOWN != 0 {
+        log.warning(format_args!(
+            "{f}: z, z_dot: at {t} s after the start the vertical velocity (z_dot = {} m/s) moves against the \
+             thrust commanded, twice in a row: is z positive down? The controller's z is the altitude, up",
+            Num(p.value[1])
+        ));
+    }
+    if new & plausibility::RATES_UNCONNECTED != 0 {
+        log.warning(format_args!(
+            "{f}: p, q, r: at {t} s after the start they are still their start values while the Euler rates \
+             changed by {} rad/s: are p, q, r connected? (body_rates_source = euler computes them)",
+            Num(p.value[2])
+        ));
+    }
+    if new & NO_INPUTS != 0 {
+        log.warning(format_args!(
+            "{f}: no input was set before the first step: phi .. r and x_ref .. psi_ref are their start values; \
+             connect the plant's outputs to the inputs of the same name"
+        ));
+    }
+    if new & LONG_STEP != 0 {
+        log.warning(format_args!(
+            "{f}: the communication step h = {} s is beyond the tested range (up to {} s): the diagnosis may \
+             flag late or the wrong rotor, and a total loss may not be flown",
+            Num(h),
+            Num(TESTED_STEP)
+        ));
+    }
 }
 
 /// The gains of `io`'s tunable parameters, from `cache` unless a parameter was set since.
@@ -726,10 +829,11 @@ fn write_outputs(io: &mut Store, c: &Controller) {
         (V::Level2, o.level[1]),
         (V::Level3, o.level[2]),
         (V::Level4, o.level[3]),
-        (V::Loe1, o.loe[0]),
-        (V::Loe2, o.loe[1]),
-        (V::Loe3, o.loe[2]),
-        (V::Loe4, o.loe[3]),
+        // (a loss is within [0, 1]; a reading beyond is logged as an inconsistency)
+        (V::Loe1, o.loe[0].clamp(0.0, 1.0)),
+        (V::Loe2, o.loe[1].clamp(0.0, 1.0)),
+        (V::Loe3, o.loe[2].clamp(0.0, 1.0)),
+        (V::Loe4, o.loe[3].clamp(0.0, 1.0)),
     ];
     for (vr, x) in reals {
         // Never a NaN on an output: a non-finite value is reported as 0 (and the step fails).
@@ -765,20 +869,41 @@ fn log_event(log: &mut Log, ev: Event, t: f64) {
             ),
         );
     }
-    if let Event::Detected { rotor, level, reconfigured, four_rotor } = ev {
+    if let Event::Detected { rotor, level, reconfigured, four_rotor, near_max } = ev {
         let then = match (reconfigured, four_rotor) {
             (_, true) => ": four-rotor mode, the rotor capped at what it still gives, yaw given up first",
             (true, false) => ": reconfigured, yaw given up",
             (false, false) => "",
         };
+        // (the estimate overshoots a total loss by up to 15 %: a loss is at most 1)
         log.info(
             LOG_FDI,
             format_args!(
                 "{f}: fault detected on rotor {} at t = {t} s (estimated loss of effectiveness {}){then}",
                 rotor + 1,
-                Num(level)
+                Num(level.clamp(0.0, 1.0))
             ),
         );
+        if let Some((cmd, f_max)) = near_max {
+            log.warning(format_args!(
+                "{f}: rotor {} was commanded {} N, near F_max = {} N: if the plant's F_max is lower, this \
+                     is that mismatch and not a failure (set the same F_max on both FMUs)",
+                rotor + 1,
+                Num(cmd),
+                Num(f_max)
+            ));
+        }
+    }
+    if let Event::Inconsistent { rotor, level, loe } = ev {
+        log.warning(format_args!(
+            "{f}: at t = {t} s rotor {} reads a loss of {} (level) / {} (torques), beyond what a rotor can lose \
+                 (1): not taken as a failure; the model or the wiring is inconsistent with the plant (angles in \
+                 degrees? body rates unconnected? the vehicle parameters or F_max?); no rotor is flagged for {} s",
+            rotor + 1,
+            Num(level),
+            Num(loe),
+            Num(quad_control::fdi::IMPLAUSIBLE_HOLD)
+        ));
     }
 }
 
@@ -798,7 +923,7 @@ impl Model for QuadFtc {
         &VARIABLES
     }
     fn new() -> Self {
-        QuadFtc { ctrl: None, t0: 0.0, before: None, answered_with: Inputs::default(), gains: None }
+        QuadFtc { ctrl: None, t0: 0.0, before: None, answered_with: Inputs::default(), gains: None, reported: 0 }
     }
 
     fn initialize(&mut self, io: &mut Store, t: f64, log: &mut Log) -> Result<(), ModelError> {
@@ -814,6 +939,7 @@ impl Model for QuadFtc {
                     level: c.state.indicators.level[j],
                     reconfigured: false,
                     four_rotor: false,
+                    near_max: None,
                 },
                 t,
             );
@@ -837,6 +963,7 @@ impl Model for QuadFtc {
         // the tunable gains are read only if a tick runs (an answered 1 ms step runs none)
         let (store, cache): (&Store, _) = (io, &mut self.gains);
         c.advance(|| cached_gains(cache, store, &cfg), &inp, h, &held, |k, ev| log_event(log, ev, t0 + k as f64 * ts))?;
+        warn_doubts(&mut self.reported, c, io, h, log);
         if !finite(c) {
             return Err(
                 format!("the control law produced a non-finite command at t = {}", Time(t0 + c.state.elapsed)).into()

@@ -1,0 +1,275 @@
+//! The reference shaper: what a user types is flown as a motion the vehicle can follow.
+//!
+//! A reference input that jumps (a raw step of x_ref, a new heading, a reference already away
+//! from the vehicle at the start) asks the position law for the whole error at once: a 1 m step
+//! asks for the full tilt in one tick, the attitude law saturates the rotors, and the observer
+//! reads the transient as a lost rotor. As flight stacks do with their set-points (PX4 smooths
+//! and limits its position set-points to what the vehicle can fly), the shaper keeps the
+//! reference the controller flies continuous: a jump is taken into an offset, shaped reference
+//! = input + offset, and the offset returns to zero with a bounded speed, acceleration and jerk
+//! along a braking curve (no overshoot). Its speed and acceleration are fed forward.
+//!
+//! Only jumps are shaped: the change of an input between two fresh measurements beyond what its
+//! feed-forward velocity explains over that time, if larger than `jump`. A reference with consistent feed-forward (the
+//! catalogue's circles and lines) or that changes by less than `jump` a tick passes unchanged,
+//! bit for bit; a ramp without feed-forward that changes by more each step is followed as a
+//! sequence of small jumps (with the lag of the shaper's final approach, 1 / kp).
+
+use nalgebra::{SVector, Vector2, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::io::Inputs;
+
+/// Limits of the shaped motion (tunable; docs/equations.md, "Reference shaping").
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ShapeLimits {
+    /// horizontal speed, acceleration and jerk of the offset's return [m/s, m/s2, m/s3]
+    pub speed: f64,
+    pub accel: f64,
+    pub jerk: f64,
+    /// vertical speed up and down [m/s] (acceleration and jerk: those of the horizontal)
+    pub climb: f64,
+    pub sink: f64,
+    /// yaw rate [rad/s] (acceleration: accel / 1 m, jerk: jerk / 1 m)
+    pub yaw_rate: f64,
+    /// smallest change of an input in one tick beyond its feed-forward that is shaped [m, rad]
+    pub jump: f64,
+}
+
+/// Gain of the final approach (a first-order return of time constant 1 / KP) and of the
+/// velocity loop that follows the braking curve [1/s].
+const KP: f64 = 1.5;
+const KV: f64 = 8.0;
+/// The braking curve uses this share of the acceleration limit (the rest for the jerk limit's
+/// delay in reaching it).
+const BRAKE_SHARE: f64 = 0.6;
+/// Below these the offset is zero (and the input passes unchanged again).
+const REST: [f64; 3] = [1e-4, 1e-3, 1e-2];
+
+/// One group of axes shaped together (the horizontal as a vector: a diagonal step keeps the
+/// limits of a straight one).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Offset<const N: usize> {
+    pub off: SVector<f64, N>,
+    pub vel: SVector<f64, N>,
+    pub acc: SVector<f64, N>,
+}
+
+impl<const N: usize> Default for Offset<N> {
+    fn default() -> Self {
+        let zero = SVector::<f64, N>::zeros();
+        Offset { off: zero, vel: zero, acc: zero }
+    }
+}
+
+impl<const N: usize> Offset<N> {
+    fn at_rest(&self) -> bool {
+        *self == Self::default()
+    }
+
+    /// One tick of length `ts` towards zero offset with speed `v_max(direction)`, acceleration
+    /// `a_max` and jerk `j_max`.
+    fn step(&mut self, v_max: impl Fn(&SVector<f64, N>) -> f64, a_max: f64, j_max: f64, ts: f64) {
+        if self.at_rest() {
+            return;
+        }
+        let d = self.off.norm();
+        let v_des = if d > 0.0 {
+            let dir = -self.off / d;
+            dir * v_max(&dir).min((2.0 * BRAKE_SHARE * a_max * d).sqrt()).min(KP * d)
+        } else {
+            SVector::<f64, N>::zeros()
+        };
+        let a_des = clamp_norm((v_des - self.vel) * KV, a_max);
+        self.acc += clamp_norm(a_des - self.acc, j_max * ts);
+        self.vel += self.acc * ts;
+        self.off += self.vel * ts;
+        if self.off.norm() < REST[0] && self.vel.norm() < REST[1] && self.acc.norm() < REST[2] {
+            *self = Offset::default();
+        }
+    }
+
+    fn is_finite(&self) -> bool {
+        self.off.iter().chain(self.vel.iter()).chain(self.acc.iter()).all(|x| x.is_finite())
+    }
+}
+
+fn clamp_norm<const N: usize>(v: SVector<f64, N>, max: f64) -> SVector<f64, N> {
+    let n = v.norm();
+    if n > max {
+        v * (max / n)
+    } else {
+        v
+    }
+}
+
+/// The shaper's state (part of the controller state).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Shaper {
+    pub xy: Offset<2>,
+    pub z: Offset<1>,
+    pub psi: Offset<1>,
+    /// the inputs of the last fresh measurement: (x, y, z, psi) and the velocity feed-forward
+    /// (x, y, z)
+    pub last: Option<([f64; 4], Vector3<f64>)>,
+    /// ticks since that measurement
+    pub since: u32,
+}
+
+impl Shaper {
+    /// The inputs with the shaped references, after a tick of length `ts` (`fresh`: the inputs
+    /// are a new measurement; between two the master holds them).
+    pub fn shape(&mut self, lim: &ShapeLimits, inp: &Inputs, fresh: bool, ts: f64) -> Inputs {
+        self.since = self.since.saturating_add(1);
+        if fresh {
+            let raw = [inp.r[0], inp.r[1], inp.r[2], inp.psi_ref];
+            match self.last {
+                // The first tick: a reference away from the vehicle is a jump from where it is.
+                None => {
+                    let here = [inp.pos[0], inp.pos[1], inp.pos[2], inp.euler[2]];
+                    self.take(lim, |i| raw[i] - here[i]);
+                }
+                Some((prev, prev_dr)) => {
+                    let h = self.since as f64 * ts;
+                    let ff = |i: usize| if i < 3 { 0.5 * (inp.dr[i] + prev_dr[i]) * h } else { 0.0 };
+                    self.take(lim, |i| raw[i] - prev[i] - ff(i));
+                }
+            }
+            (self.last, self.since) = (Some((raw, inp.dr)), 0);
+        }
+        let (a, j) = (lim.accel, lim.jerk);
+        self.xy.step(|_| lim.speed, a, j, ts);
+        self.z.step(|dir| if dir[0] > 0.0 { lim.climb } else { lim.sink }, a, j, ts);
+        self.psi.step(|_| lim.yaw_rate, a, j, ts);
+        if self.xy.at_rest() && self.z.at_rest() && self.psi.at_rest() {
+            return *inp;
+        }
+        let (xy, z) = (&self.xy, &self.z);
+        let v3 = |h: &Vector2<f64>, v: f64| Vector3::new(h[0], h[1], v);
+        Inputs {
+            r: inp.r + v3(&xy.off, z.off[0]),
+            dr: inp.dr + v3(&xy.vel, z.vel[0]),
+            ddr: inp.ddr + v3(&xy.acc, z.acc[0]),
+            psi_ref: inp.psi_ref + self.psi.off[0],
+            ..*inp
+        }
+    }
+
+    /// Takes each jump `jump(i)` of (x, y, z, psi) larger than the limit into the offset, so
+    /// that the shaped reference does not move.
+    fn take(&mut self, lim: &ShapeLimits, jump: impl Fn(usize) -> f64) {
+        for i in 0..4 {
+            let j = jump(i);
+            if j.abs() > lim.jump {
+                match i {
+                    0 | 1 => self.xy.off[i] -= j,
+                    2 => self.z.off[0] -= j,
+                    _ => self.psi.off[0] -= j,
+                }
+            }
+        }
+    }
+
+    pub fn is_finite(&self) -> bool {
+        let last = self.last.is_none_or(|(r, dr)| r.iter().chain(dr.iter()).all(|x| x.is_finite()));
+        self.xy.is_finite() && self.z.is_finite() && self.psi.is_finite() && last
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    pub fn limits() -> ShapeLimits {
+        ShapeLimits { speed: 2.0, accel: 2.0, jerk: 8.0, climb: 1.0, sink: 0.5, yaw_rate: 1.0, jump: 0.05 }
+    }
+
+    fn hover(x_ref: f64) -> Inputs {
+        let mut inp = Inputs { r: Vector3::new(x_ref, 0.0, 1.0), ..Default::default() };
+        inp.pos[2] = 1.0;
+        inp
+    }
+
+    #[test]
+    fn a_reference_with_its_feed_forward_passes_unchanged() {
+        let (lim, ts) = (limits(), 1e-3);
+        let mut sh = Shaper::default();
+        for k in 0..5000 {
+            let t = k as f64 * ts;
+            let w = 2.0 * std::f64::consts::PI / 5.0;
+            let mut inp = hover(0.0);
+            inp.r = Vector3::new((w * t).sin(), 1.0 - (w * t).cos(), 1.0 + 0.04 * (t / ts).floor() * ts);
+            inp.dr = Vector3::new(w * (w * t).cos(), w * (w * t).sin(), 0.04);
+            inp.pos = inp.r;
+            assert_eq!(sh.shape(&lim, &inp, true, ts), inp, "t = {t}");
+        }
+    }
+
+    #[test]
+    fn a_line_sampled_every_20_ticks_passes_unchanged() {
+        let (lim, ts) = (limits(), 1e-3);
+        let mut sh = Shaper::default();
+        let mut inp = hover(0.0);
+        for k in 0..4000 {
+            if k % 20 == 0 {
+                inp.r[0] = 3.0 * k as f64 * ts;
+                inp.dr[0] = 3.0;
+                inp.pos = inp.r;
+            }
+            assert_eq!(sh.shape(&lim, &inp, k % 20 == 0, ts), inp, "tick {k}");
+        }
+    }
+
+    #[test]
+    fn a_step_is_flown_within_the_limits_without_overshoot() {
+        let (lim, ts) = (limits(), 1e-3);
+        let mut sh = Shaper::default();
+        sh.shape(&lim, &hover(0.0), true, ts);
+        let (mut prev_a, mut peak_v, mut peak_a, mut last_x) = (0.0_f64, 0.0_f64, 0.0_f64, 0.0);
+        let mut done = None;
+        for k in 1..6000 {
+            let s = sh.shape(&lim, &hover(1.0), true, ts);
+            // continuous: never more than the speed limit times a tick
+            assert!((s.r[0] - last_x).abs() <= lim.speed * ts + 1e-9, "tick {k}: {} -> {}", last_x, s.r[0]);
+            assert!(s.r[0] <= 1.0 + 1e-6, "overshoot at tick {k}: {}", s.r[0]);
+            assert!((s.ddr[0] - prev_a).abs() <= lim.jerk * ts + 1e-9);
+            (peak_v, peak_a) = (peak_v.max(s.dr[0].abs()), peak_a.max(s.ddr[0].abs()));
+            (prev_a, last_x) = (s.ddr[0], s.r[0]);
+            if done.is_none() && s == hover(1.0) {
+                done = Some(k);
+            }
+        }
+        assert!(peak_v <= lim.speed + 1e-9 && peak_v > 0.8 * lim.speed.min(1.2), "peak speed {peak_v}");
+        assert!(peak_a <= lim.accel + 1e-9, "peak acceleration {peak_a}");
+        // the input passes unchanged again once the offset is spent (within 4 s for 1 m)
+        let k = done.expect("the offset returned to zero");
+        assert!(k < 4000, "at rest after {k} ticks");
+        assert_eq!(sh.xy, Offset::default());
+    }
+
+    #[test]
+    fn a_reference_away_from_the_vehicle_at_the_start_starts_from_the_vehicle() {
+        let (lim, ts) = (limits(), 1e-3);
+        let mut sh = Shaper::default();
+        let mut inp = hover(1.0);
+        inp.psi_ref = 1.5;
+        let s = sh.shape(&lim, &inp, true, ts);
+        assert!(s.r[0].abs() < 1e-6 && s.psi_ref.abs() < 1e-6, "{} {}", s.r[0], s.psi_ref);
+        // a small error is the position law's, not the shaper's
+        let mut sh = Shaper::default();
+        assert_eq!(sh.shape(&lim, &hover(0.03), true, ts), hover(0.03));
+    }
+
+    #[test]
+    fn climbs_and_sinks_at_their_own_limits() {
+        let (lim, ts) = (limits(), 1e-3);
+        for (dz, v_max) in [(2.0, lim.climb), (-2.0, lim.sink)] {
+            let mut sh = Shaper::default();
+            sh.shape(&lim, &hover(0.0), true, ts);
+            let mut inp = hover(0.0);
+            inp.r[2] += dz;
+            let peak = (0..8000).map(|_| sh.shape(&lim, &inp, true, ts).dr[2].abs()).fold(0.0, f64::max);
+            assert!(peak <= v_max + 1e-9 && peak > 0.9 * v_max, "dz {dz}: {peak}");
+        }
+    }
+}

@@ -1,0 +1,186 @@
+//! Plausibility of the inputs: what wrong units or wiring look like in the measurements.
+//!
+//! Each cause is raised once per run (the FMU logs it as a warning and carries on: the standard
+//! has no status for a suspicious input). Checked on fresh measurements before any flag (after
+//! a failure the spin mode's motion is not the model's):
+//! - angles in degrees (or rates in degrees): over a window the change of roll or pitch is
+//!   about 57 times (or a 57th of) the integral of its rate; roll or pitch beyond a full turn;
+//! - altitude positive down: the vertical velocity changes against what the thrust commanded
+//!   gives, over two windows in a row;
+//! - body rates unconnected: p, q, r stay at their start values while the Euler rates move.
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+use crate::io::Inputs;
+
+/// The causes (bits of Plausibility::raised).
+pub const DEGREES: u8 = 1;
+pub const Z_DOWN: u8 = 2;
+pub const RATES_UNCONNECTED: u8 = 4;
+
+/// Length of a check window [s].
+pub const WINDOW: f64 = 0.25;
+/// The smallest angle change [rad] and velocity change [m/s] a window judges.
+const MIN_TURN: f64 = 0.1;
+const MIN_DV: f64 = 0.3;
+/// An Euler rate above this [rad/s] is motion that body rates must show.
+const MOVING: f64 = 0.2;
+
+/// What the checks accumulate (part of the controller state).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Plausibility {
+    /// causes found so far (bits)
+    pub raised: u8,
+    /// the value that raised each cause, by bit index (for the log)
+    pub value: [f64; 3],
+    /// body rates and Euler rates at the first measurement, and whether the body rates have
+    /// changed since
+    pub rates0: Option<(Vector3<f64>, Vector3<f64>)>,
+    pub rates_moved: bool,
+    /// the window: its length so far, roll and pitch at its start and their rates' integral,
+    /// the vertical velocity at its start and the integral of the acceleration the thrust gives
+    pub t: f64,
+    pub angles0: [f64; 2],
+    pub rate_int: [f64; 2],
+    pub vz0: f64,
+    pub acc_int: f64,
+    /// windows in a row in which the vertical velocity went against the thrust
+    pub against: u32,
+}
+
+impl Plausibility {
+    /// One fresh measurement `inp`, `h` after the last one, with the total thrust `u_t` [N] the
+    /// rotors were modelled to give over it, of a vehicle of mass `m`; `body_rates`: whether
+    /// p, q, r are inputs the controller reads.
+    pub fn measured(&mut self, inp: &Inputs, h: f64, u_t: f64, m: f64, g: f64, body_rates: bool) {
+        let e = &inp.euler;
+        if e[0].abs() > std::f64::consts::TAU || e[1].abs() > std::f64::consts::TAU {
+            self.raise(DEGREES, e[0].abs().max(e[1].abs()));
+        }
+        let (rates0, euler0) = *self.rates0.get_or_insert((inp.body_rates, inp.euler_rates));
+        self.rates_moved |= inp.body_rates != rates0;
+        let moving = (inp.euler_rates - euler0).amax();
+        if body_rates && !self.rates_moved && moving > MOVING {
+            self.raise(RATES_UNCONNECTED, moving);
+        }
+        if self.t == 0.0 {
+            (self.angles0, self.vz0) = ([e[0], e[1]], inp.vel[2]);
+        }
+        self.t += h;
+        for i in 0..2 {
+            self.rate_int[i] += inp.euler_rates[i] * h;
+        }
+        self.acc_int += (u_t * e[0].cos() * e[1].cos() / m - g) * h;
+        if self.t >= WINDOW {
+            self.judge(e, inp.vel[2]);
+        }
+    }
+
+    /// The end of a window.
+    fn judge(&mut self, e: &Vector3<f64>, vz: f64) {
+        for i in 0..2 {
+            let (turn, int) = (e[i] - self.angles0[i], self.rate_int[i]);
+            let ratio = turn / int;
+            if (turn.abs() > MIN_TURN || int.abs() > MIN_TURN) && (ratio > 20.0 || (ratio > 0.0 && ratio < 0.05)) {
+                self.raise(DEGREES, ratio);
+            }
+        }
+        let dv = vz - self.vz0;
+        let against = dv.abs() > MIN_DV && self.acc_int.abs() > MIN_DV && dv * self.acc_int < 0.0;
+        self.against = if against { self.against + 1 } else { 0 };
+        if self.against >= 2 {
+            self.raise(Z_DOWN, vz);
+        }
+        *self = Plausibility { raised: self.raised, value: self.value, against: self.against, ..Default::default() }
+            .keeping(self.rates0, self.rates_moved);
+    }
+
+    fn keeping(mut self, rates0: Option<(Vector3<f64>, Vector3<f64>)>, moved: bool) -> Self {
+        (self.rates0, self.rates_moved) = (rates0, moved);
+        self
+    }
+
+    fn raise(&mut self, cause: u8, value: f64) {
+        if self.raised & cause == 0 {
+            self.raised |= cause;
+            self.value[cause.trailing_zeros() as usize] = value;
+        }
+    }
+
+    pub fn is_finite(&self) -> bool {
+        let r = self.rates0.is_none_or(|(a, b)| a.iter().chain(b.iter()).all(|x| x.is_finite()));
+        let v = [self.t, self.vz0, self.acc_int, self.angles0[0], self.angles0[1], self.rate_int[0], self.rate_int[1]];
+        r && v.iter().all(|x| x.is_finite())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const M: f64 = 0.65;
+    const G: f64 = 9.81;
+
+    /// A flight sampled every 1 ms for `secs`: roll = a sin(w t) (rate a w cos), the vertical
+    /// velocity `vz(t)`, the body rates the Euler rates unless `unconnected`.
+    fn fly(secs: f64, angle_scale: f64, z_sign: f64, unconnected: bool, u_t: f64) -> Plausibility {
+        let mut p = Plausibility::default();
+        let (a, w, h) = (0.2, 3.0, 1e-3);
+        for k in 0..(secs / h) as usize {
+            let t = k as f64 * h;
+            let mut inp = Inputs::default();
+            inp.euler[0] = angle_scale * a * (w * t).sin();
+            inp.euler_rates[0] = a * w * (w * t).cos();
+            inp.body_rates = if unconnected { Vector3::zeros() } else { inp.euler_rates };
+            // the vehicle climbs as the thrust above its weight makes it
+            inp.vel[2] = z_sign * (u_t / M - G) * t;
+            p.measured(&inp, h, u_t, M, G, true);
+        }
+        p
+    }
+
+    #[test]
+    fn a_consistent_flight_raises_nothing() {
+        assert_eq!(fly(3.0, 1.0, 1.0, false, 1.2 * M * G).raised, 0);
+        // nor does hovering still with the body rates at zero throughout (nothing moves)
+        let mut p = Plausibility::default();
+        for _ in 0..3000 {
+            p.measured(&Inputs::default(), 1e-3, M * G, M, G, true);
+        }
+        assert_eq!(p.raised, 0);
+    }
+
+    #[test]
+    fn angles_in_degrees_are_raised() {
+        let p = fly(1.0, 180.0 / std::f64::consts::PI, 1.0, false, M * G);
+        assert_eq!(p.raised, DEGREES);
+        // (a roll of 0.2 rad reads 11.5 "rad": beyond a turn before the first window's ratio)
+        assert!(p.value[0] > std::f64::consts::TAU, "value {}", p.value[0]);
+        // a smaller roll: the window's ratio of the angle's change to its rate's integral, 57
+        let mut p = Plausibility::default();
+        for k in 0..1000 {
+            let t = k as f64 * 1e-3;
+            let mut inp = Inputs::default();
+            inp.euler[0] = 180.0 / std::f64::consts::PI * 0.05 * (3.0 * t).sin();
+            inp.euler_rates[0] = 0.05 * 3.0 * (3.0 * t).cos();
+            inp.body_rates = inp.euler_rates;
+            p.measured(&inp, 1e-3, M * G, M, G, true);
+        }
+        assert_eq!(p.raised, DEGREES);
+        assert!((p.value[0] - 57.3).abs() < 3.0, "ratio {}", p.value[0]);
+    }
+
+    #[test]
+    fn an_altitude_positive_down_is_raised() {
+        let p = fly(1.0, 1.0, -1.0, false, 1.3 * M * G);
+        assert_eq!(p.raised, Z_DOWN);
+    }
+
+    #[test]
+    fn body_rates_left_at_their_start_values_are_raised() {
+        let p = fly(1.0, 1.0, 1.0, true, M * G);
+        assert_eq!(p.raised, RATES_UNCONNECTED);
+        assert!(p.value[2] > MOVING);
+    }
+}

@@ -1,0 +1,124 @@
+"""What a user's wrong wiring or first inputs look like to the controller (issue: plausibility
+warnings): each cause gets one warning naming the variable, its value and the likely cause; the
+status stays OK. Also a raw reference step, typed as a user types it, raises no flag."""
+import math
+
+import pytest
+
+from quadftc_sim.harness import Slave, fmu_path
+
+MEAS = ["phi", "theta", "psi", "phi_dot", "theta_dot", "psi_dot", "x", "y", "z", "x_dot", "y_dot", "z_dot",
+        "p", "q", "r"]
+PHYSICAL = {"ftc_mode": 2, "thrust_limits": True, "F_max": 3.985}
+
+
+def fly(secs, h=1e-3, wire=lambda m: m, ctrl=None, plant=None, refs=lambda t: {"z_ref": 1.0}, set_inputs=True):
+    """The pair in the physical setting from hover at 1 m, the plant's outputs passed to the
+    controller through `wire` (a dict of the measurements in, the dict the controller gets
+    out); returns the controller's warnings and the last failed_rotor and z."""
+    c, p = Slave(fmu_path("quadftc")), Slave(fmu_path("quadplant"))
+    try:
+        for k, v in (PHYSICAL | (ctrl or {})).items():
+            c.set(k, v)
+        for k, v in ({"model": 2, "thrust_limits": True, "F_max": 3.985, "z0": 1.0} | (plant or {})).items():
+            p.set(k, v)
+        for s in (p, c):
+            s.call("setupExperiment", startTime=0.0, stopTime=secs)
+            s.call("enterInitializationMode")
+        p.call("exitInitializationMode")
+
+        def exchange(t):
+            m = wire({n: p.get(n) for n in MEAS})
+            for n, v in (m | refs(t)).items():
+                c.set(n, v)
+
+        if set_inputs:
+            exchange(0.0)
+        c.call("exitInitializationMode")
+        n = int(round(secs / h))
+        for k in range(n):
+            t = k * h
+            if set_inputs or k > 0:
+                exchange(t)
+            for i in range(1, 5):
+                p.set(f"F_cmd_{i}", c.get(f"F_cmd_{i}"))
+            c.call("doStep", t, h)
+            p.call("doStep", t, h)
+        # (fmpy's logger proxy is one for the process: the lines may be in either list)
+        warnings = [m for s in (c, p) for status, _, m in s.log if status == 1 and "quadplant" not in m]
+        return warnings, c.get("failed_rotor"), p.get("z")
+    finally:
+        c.free()
+        p.free()
+
+
+def one(warnings, *words):
+    hits = [w for w in warnings if all(x in w for x in words)]
+    assert len(hits) == 1, f"expected one warning with {words}, got {warnings}"
+    return hits[0]
+
+
+def test_a_consistent_pair_warns_nothing():
+    warnings, failed, z = fly(3.0)
+    assert warnings == [] and failed == 0 and abs(z - 1.0) < 0.01
+
+
+def test_angles_in_degrees():
+    deg = lambda m: m | {n: math.degrees(m[n]) for n in ("phi", "theta", "psi")}
+    warnings, failed, _ = fly(2.0, wire=deg, refs=lambda t: {"z_ref": 1.0, "x_ref": 0.3 if t > 0.5 else 0.0})
+    w = one(warnings, "phi, theta", "degrees")
+    assert "fmi2DoStep" in w
+    # and the diagnosis does not take what follows for a rotor failure
+    assert failed == 0, warnings
+
+
+def test_altitude_positive_down():
+    down = lambda m: m | {"z": -m["z"], "z_dot": -m["z_dot"]}
+    warnings, _, _ = fly(2.0, wire=down)
+    one(warnings, "z, z_dot", "positive down")
+
+
+def test_body_rates_left_unconnected():
+    unconnected = lambda m: m | {"p": 0.0, "q": 0.0, "r": 0.0}
+    warnings, _, _ = fly(2.0, wire=unconnected, refs=lambda t: {"z_ref": 1.0, "x_ref": 0.5 if t > 0.2 else 0.0})
+    one(warnings, "p, q, r", "connected")
+
+
+def test_inputs_never_set_before_the_first_step():
+    warnings, _, _ = fly(0.01, set_inputs=False)
+    one(warnings, "no input was set before the first step")
+
+
+def test_a_communication_step_beyond_the_tested_range():
+    warnings, _, _ = fly(0.2, h=0.05)
+    w = one(warnings, "communication step h = 0.05 s", "beyond the tested range")
+    assert "0.02" in w
+
+
+def test_f_max_below_hover_thrust_is_an_error_at_initialization():
+    c = Slave(fmu_path("quadftc"))
+    try:
+        c.set("F_max", 1.0)
+        c.call("setupExperiment", startTime=0.0, stopTime=1.0)
+        c.call("enterInitializationMode")
+        with pytest.raises(Exception):
+            c.call("exitInitializationMode")
+        assert any("F_max = 1.0000 N is not above the hover thrust" in m for _, _, m in c.log), c.log
+    finally:
+        c.free()
+
+
+@pytest.mark.parametrize("name,value", [("x_ref", 1.0), ("x_ref", -2.0), ("y_ref", 1.0), ("z_ref", 2.0),
+                                        ("z_ref", 0.5), ("psi_ref", math.pi / 2), ("psi_ref", -math.pi)])
+@pytest.mark.parametrize("h,lag", [(1e-3, 0.01), (2e-3, 0.0), (20e-3, 0.02)])
+def test_a_raw_step_of_a_reference_raises_no_flag(name, value, h, lag):
+    refs = lambda t: {"z_ref": 1.0} | ({name: value} if t >= 1.0 else {})
+    warnings, failed, z = fly(5.0, h=h, plant={"motor_tau": lag}, refs=refs)
+    assert failed == 0, warnings
+    assert 0.3 < z < 2.5
+
+
+def test_a_step_present_at_the_start_raises_no_flag():
+    warnings, failed, _ = fly(3.0, ctrl={"motor_tau": 0.01}, plant={"motor_tau": 0.01},
+                              refs=lambda t: {"z_ref": 1.0, "x_ref": 1.0})
+    assert failed == 0, warnings
