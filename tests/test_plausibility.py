@@ -122,3 +122,20 @@ def test_a_step_present_at_the_start_raises_no_flag():
     warnings, failed, _ = fly(3.0, ctrl={"motor_tau": 0.01}, plant={"motor_tau": 0.01},
                               refs=lambda t: {"z_ref": 1.0, "x_ref": 1.0})
     assert failed == 0, warnings
+
+
+def test_inputs_never_set_give_no_full_thrust_as_the_first_command():
+    c = Slave(fmu_path("quadftc"))
+    try:
+        for k, v in PHYSICAL.items():
+            c.set(k, v)
+        c.call("setupExperiment", startTime=0.0, stopTime=1.0)
+        c.call("enterInitializationMode")
+        c.call("exitInitializationMode")
+        hover = 0.65 * 9.81 / 4
+        for k in range(2):
+            f = [c.get(f"F_cmd_{i}") for i in range(1, 5)]
+            assert max(f) <= 1.01 * hover, f
+            c.call("doStep", k * 0.001, 0.001)
+    finally:
+        c.free()
