@@ -46,6 +46,62 @@ pub enum Reference {
 pub const REF_NAMES: [&str; 9] =
     ["x_ref", "y_ref", "z_ref", "x_ref_dot", "y_ref_dot", "z_ref_dot", "x_ref_ddot", "y_ref_ddot", "z_ref_ddot"];
 
+/// The controller's yaw reference (rad): set only by experiments with a raw yaw addition, so
+/// that every other flight sets exactly the inputs it always did.
+pub const PSI_REF: &str = "psi_ref";
+
+/// A raw step of the references, as a user types one: `x`, `y`, `z` (m) and `psi` (rad) added
+/// from the first communication point at or after `at` on (at = 0: there from the start, in
+/// initialization), without feed-forward.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RefStep {
+    pub at: f64,
+    #[serde(default)]
+    pub x: f64,
+    #[serde(default)]
+    pub y: f64,
+    #[serde(default)]
+    pub z: f64,
+    #[serde(default)]
+    pub psi: f64,
+}
+
+/// A raw ramp of the references: the totals `x`, `y`, `z` (m), `psi` (rad) added linearly from
+/// `start` over `duration` seconds, then held; no feed-forward (a user's slider, not a
+/// trajectory).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RefRamp {
+    pub start: f64,
+    pub duration: f64,
+    #[serde(default)]
+    pub x: f64,
+    #[serde(default)]
+    pub y: f64,
+    #[serde(default)]
+    pub z: f64,
+    #[serde(default)]
+    pub psi: f64,
+}
+
+/// (x, y, z, psi) of the raw steps and ramps at time t.
+fn raw_at(steps: &[RefStep], ramps: &[RefRamp], t: f64) -> [f64; 4] {
+    let mut a = [0.0; 4];
+    for s in steps.iter().filter(|s| t >= s.at - 1e-9) {
+        for (a, v) in a.iter_mut().zip([s.x, s.y, s.z, s.psi]) {
+            *a += v;
+        }
+    }
+    for r in ramps.iter().filter(|r| t > r.start) {
+        let f = ((t - r.start) / r.duration).min(1.0);
+        for (a, v) in a.iter_mut().zip([r.x, r.y, r.z, r.psi]) {
+            *a += f * v;
+        }
+    }
+    a
+}
+
 impl Reference {
     /// (x, y, z, x', y', z', x'', y'', z'') at time t.
     pub fn at(&self, t: f64) -> [f64; 9] {
@@ -211,6 +267,11 @@ pub struct Entry {
     #[serde(default)]
     pub plant: BTreeMap<String, Param>,
     pub reference: RefChoice,
+    /// Raw steps and ramps added to the reference (whatever its type).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub ref_steps: Vec<RefStep>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub ref_ramps: Vec<RefRamp>,
     #[serde(default)]
     pub faults: Vec<Fault>,
     #[serde(default)]
@@ -259,6 +320,10 @@ pub struct Spec {
     pub ctrl: BTreeMap<String, Param>,
     pub plant: BTreeMap<String, Param>,
     pub reference: Reference,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub ref_steps: Vec<RefStep>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub ref_ramps: Vec<RefRamp>,
     pub faults: Vec<Fault>,
     pub step: f64,
     pub stop: f64,
@@ -374,6 +439,18 @@ impl Catalog {
             RefChoice::Named(r) => self.reference(r).map_err(|err| format!("{n}: {err}"))?.clone(),
             RefChoice::Inline(r) => r.clone(),
         };
+        let finite = |v: [f64; 4]| v.iter().all(|x| x.is_finite());
+        for r in &e.ref_steps {
+            if !(r.at >= 0.0 && r.at.is_finite() && finite([r.x, r.y, r.z, r.psi])) {
+                return Err(format!("{n}: a reference step needs a finite at >= 0 and finite values: {r:?}"));
+            }
+        }
+        for r in &e.ref_ramps {
+            let ok = r.start >= 0.0 && r.start.is_finite() && r.duration > 0.0 && r.duration.is_finite();
+            if !(ok && finite([r.x, r.y, r.z, r.psi])) {
+                return Err(format!("{n}: a reference ramp needs start >= 0, duration > 0 and finite values: {r:?}"));
+            }
+        }
         let mut scheduled = 0;
         for f in &e.faults {
             match (f.offsets, f.rotor) {
@@ -411,6 +488,8 @@ impl Catalog {
             ctrl,
             plant,
             reference,
+            ref_steps: e.ref_steps.clone(),
+            ref_ramps: e.ref_ramps.clone(),
             faults: e.faults.clone(),
             step,
             stop: e.stop,
@@ -449,10 +528,42 @@ impl Spec {
         c.chain(self.plant.iter().map(|(k, v)| (Side::Plant, k.as_str(), v.value()))).collect()
     }
 
+    /// Whether the experiment has raw reference steps or ramps.
+    pub fn has_raw_refs(&self) -> bool {
+        !self.ref_steps.is_empty() || !self.ref_ramps.is_empty()
+    }
+
+    /// Whether the controller's psi_ref is scripted (a raw addition moves it).
+    pub fn sets_psi(&self) -> bool {
+        self.ref_steps.iter().any(|s| s.psi != 0.0) || self.ref_ramps.iter().any(|r| r.psi != 0.0)
+    }
+
+    /// The reference the controller is given at time t: the reference's (x, y, z, x', y', z',
+    /// x'', y'', z'') with the raw steps and ramps added to the positions (their derivatives
+    /// are not given: a user's raw input has no feed-forward).
+    pub fn reference_at(&self, t: f64) -> [f64; 9] {
+        let mut r = self.reference.at(t);
+        if self.has_raw_refs() {
+            let a = raw_at(&self.ref_steps, &self.ref_ramps, t);
+            for i in 0..3 {
+                r[i] += a[i];
+            }
+        }
+        r
+    }
+
+    /// The yaw reference at time t (rad): the raw additions' (0 without them).
+    pub fn psi_ref_at(&self, t: f64) -> f64 {
+        raw_at(&self.ref_steps, &self.ref_ramps, t)[3]
+    }
+
     /// The scripted inputs at time t: the references, then each fault from its time on.
     pub fn script(&self, t: f64, v: &mut Vec<(Side, &'static str, Value)>) {
-        for (name, x) in REF_NAMES.iter().zip(self.reference.at(t)) {
+        for (name, x) in REF_NAMES.iter().zip(self.reference_at(t)) {
             v.push((Side::Controller, name, Value::Real(x)));
+        }
+        if self.sets_psi() {
+            v.push((Side::Controller, PSI_REF, Value::Real(self.psi_ref_at(t))));
         }
         for f in &self.faults {
             if t < f.time - 1e-9 {
@@ -589,5 +700,48 @@ mod tests {
         assert_eq!(s.plant["seed"], Param::Int(3));
         assert_eq!(s.plant["F_max"], Param::Real(3.0));
         assert!(c.resolve(&Entry { faults: vec![Fault { rotor: 5, ..e.faults[0] }], ..e.clone() }).is_err());
+    }
+
+    #[test]
+    fn raw_steps_and_ramps_add_to_any_reference() {
+        let c = Catalog::builtin();
+        let e: Entry = serde_json::from_str(
+            r#"{"name":"raw","presets":["physical"],"reference":"circle","stop":20.0,
+                "ref_steps":[{"at":0.0,"x":1.0},{"at":2.0,"y":-0.5,"psi":1.5}],
+                "ref_ramps":[{"start":10.0,"duration":2.0,"z":-0.4,"x":2.0}]}"#,
+        )
+        .unwrap();
+        let s = c.resolve(&e).unwrap();
+        let base = s.reference.at(11.0);
+        let r = s.reference_at(11.0);
+        assert_eq!((r[0], r[1], r[2]), (base[0] + 1.0 + 1.0, base[1] - 0.5, base[2] - 0.2));
+        assert_eq!(r[3..], base[3..], "no feed-forward");
+        assert_eq!(s.reference_at(0.0)[0], 1.0, "at = 0: there from the start");
+        assert_eq!(s.reference_at(2.0 - 1e-3)[1], 0.0);
+        assert_eq!((s.reference_at(2.0)[1], s.psi_ref_at(2.0), s.psi_ref_at(1.999)), (-0.5, 1.5, 0.0));
+        assert_eq!(s.reference_at(30.0)[2], 1.0 - 0.4);
+        let mut v = vec![];
+        s.script(2.0, &mut v);
+        assert!(v.iter().any(|&(side, n, x)| side == Side::Controller && n == PSI_REF && x == Value::Real(1.5)));
+        // psi_ref is scripted only when a raw addition moves it; none of the catalogue's own
+        // entries without raw additions changes its inputs
+        let plain = c.spec("scenario2_physical_mode2").unwrap();
+        v.clear();
+        plain.script(20.0, &mut v);
+        assert!(!plain.sets_psi() && v.iter().all(|&(_, n, _)| n != PSI_REF));
+        assert_eq!(plain.reference_at(20.0), plain.reference.at(20.0));
+        let j = s.schedule(true).unwrap();
+        let psi = j["inputs"].as_array().unwrap().iter().find(|i| i["name"] == PSI_REF).unwrap().clone();
+        assert_eq!(psi["values"][2000], 1.5);
+        assert!(plain.schedule(false).unwrap().get("ref_steps").is_none());
+        for bad in [
+            r#""ref_ramps":[{"start":1.0,"duration":0.0,"x":1.0}]"#,
+            r#""ref_steps":[{"at":-1.0,"x":1.0}]"#,
+            r#""ref_steps":[{"at":1.0,"w":1.0}]"#,
+        ] {
+            let text = format!(r#"{{"name":"bad","reference":"hold","stop":5.0,{bad}}}"#);
+            let r = serde_json::from_str::<Entry>(&text).map_err(|e| e.to_string()).and_then(|e| c.resolve(&e));
+            assert!(r.is_err(), "{bad}");
+        }
     }
 }

@@ -81,7 +81,7 @@ impl Metrics {
         let levels = ["fault_level_1", "fault_level_2", "fault_level_3", "fault_level_4"].map(|c| tr.col(c));
         let tf = spec.fault_time().unwrap_or(f64::INFINITY);
         let t_settle = if tf.is_finite() { tf + w.settle } else { w.settle };
-        let refs: Vec<[f64; 9]> = t.iter().map(|&ti| spec.reference.at(ti)).collect();
+        let refs: Vec<[f64; 9]> = t.iter().map(|&ti| spec.reference_at(ti)).collect();
         let hx = |k: usize| ((x[k] - refs[k][0]).powi(2) + (y[k] - refs[k][1]).powi(2)).sqrt();
         let tilt = |k: usize| (phi[k].cos() * theta[k].cos()).clamp(-1.0, 1.0).acos().to_degrees();
         let mut m = Metrics {

@@ -95,7 +95,7 @@ impl System {
 
     /// An SSP parameter set: the entry's parameters and its constant references as start values.
     pub fn parameters(&self, s: &Spec) -> Result<Vec<P>> {
-        if !matches!(s.reference, Reference::Hover { takeoff, .. } if takeoff == 0.0) {
+        if !matches!(s.reference, Reference::Hover { takeoff, .. } if takeoff == 0.0) || s.has_raw_refs() {
             return Err(format!("{}: an SSP parameter set needs a constant reference", s.name));
         }
         if s.faults.iter().any(|f| f.via != crate::catalog::Via::Schedule) {
