@@ -9,8 +9,9 @@ A recording holds every demo experiment's trajectory CSV (`quadsim --out`, every
 communication point) and the first 1,000 rows of the fault campaign `--runs 1000 --seed 1`
 (results.csv, rows sorted by case id). `compare A B` requires every column of A's trajectories
 to be in B with the same digits at every point (columns only B has, new outputs, are listed and
-not compared) and the campaign rows identical field for field; it prints the first difference and
-exits 1.
+not compared) and the campaign rows identical in every field of A's (fields only B has are
+listed); it prints the first difference and exits 1. The campaign is recorded without its raw
+reference steps (`--raw-steps no`) where the checkout has them.
 `check REV` builds REV in a git worktree under target/same-flights/ and records both.
 
 Recording needs the FMUs and the native driver built (`cargo xtask fmu --platform linux64`,
@@ -48,7 +49,11 @@ def record(root: Path, out: Path):
         (camp / "campaign.json").unlink(missing_ok=True)
     # The checkout's own Python package (the venv's editable install points at this one).
     env = dict(os.environ, PYTHONPATH=str(root / "python"))
-    sh([py, "-m", "quadftc_sim.campaign", "--runs", str(RUNS), "--seed", "1", "--out", camp], root, env)
+    # The campaign's flights as they were before its raw reference steps (issue 31), where the
+    # checkout has them: the recordings of builds on either side of them compare.
+    raw = (root / "python/quadftc_sim/campaign.py").read_text()
+    off = ["--raw-steps", "no"] if "--raw-steps" in raw else []
+    sh([py, "-m", "quadftc_sim.campaign", "--runs", str(RUNS), "--seed", "1", "--out", camp, *off], root, env)
 
 
 def campaign_rows(d: Path):
@@ -101,9 +106,13 @@ def compare(a: Path, b: Path) -> int:
     if len(ra) != len(rb):
         print(f"campaign: {len(ra)} rows against {len(rb)}")
         bad += 1
+    # Every field of the first recording's rows; fields only the second has are listed.
+    new_fields = sorted(set(rb[0]) - set(ra[0])) if ra and rb else []
+    if new_fields:
+        print(f"campaign fields only in {b}, not compared: {', '.join(new_fields)}")
     for x, y in zip(ra, rb):
-        if x != y:
-            keys = [k for k in x if x.get(k) != y.get(k)]
+        keys = [k for k in x if x.get(k) != y.get(k)]
+        if keys:
             print(f"campaign case {x['id']}: {', '.join(f'{k} {x.get(k)!r} != {y.get(k)!r}' for k in keys)}")
             bad += 1
     n = len(da)

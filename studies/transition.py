@@ -328,7 +328,7 @@ def lost_entries(results: Path, seed: int) -> list[dict]:
     d = controller_defaults(fmu_path("quadftc"))
     cases = draw_cases(meta.get("runs", max(int(r["id"]) for r in rows) + 1), meta.get("seed", seed), d["m"], d["g"],
                        meta.get("tell_motor_tau", True), tuple(meta.get("window", (10.0, 20.0))), meta.get("after", 20.0),
-                       meta.get("vehicle_mass"), d["vehicle"])
+                       meta.get("vehicle_mass"), d["vehicle"], meta.get("raw_steps", False))
     return [cases[int(r["id"])]["entry"] for r in rows if r.get("status") == "ok" and r["survived"] == "0"]
 
 

@@ -1,8 +1,11 @@
 """Fault-injection campaigns: N randomised rotor failures, each a co-simulation of quadftc.fmu
 with quadplant.fmu, run as Dask tasks on a LocalCluster (one worker per core) or on an existing
-cluster (--scheduler tcp://host:port).
+cluster (--scheduler tcp://host:port); and healthy campaigns (--healthy): N randomised flights
+without a fault, with raw reference steps and ramps, where every flag is a false alarm.
 
     cargo xtask campaign --runs 10000 --seed 1 [--engine native|fmpy] [--scheduler tcp://host:port] [--out DIR]
+        [--raw-steps yes|no] [--vehicle-mass LO HI]
+    cargo xtask campaign --healthy --runs 10000 --seed 1 [--out DIR] [--vehicle-mass LO HI]
 
 Each case is an entry of the experiment catalogue (experiments/catalog.toml's format) on the
 "physical" preset. The case distribution (numpy PCG64 seeded with --seed, drawn in case order,
@@ -23,6 +26,17 @@ so the same seed gives the same cases; case i uses plant noise seed i):
 - vehicle: the paper's; with --vehicle-mass LO HI (not part of issue 17's distribution) a vehicle
   of the paper's scaled to a mass ratio mu log-uniform over [LO, HI] on both FMUs (`scaled_vehicle`;
   drawn from its own stream, so the other draws stay those of the seed)
+- raw reference steps and ramps (--raw-steps yes, the default; `fault_raw_steps`, from a stream
+  of their own: with --raw-steps no a seed gives the cases of a build before them): 0 to 2 before
+  the fault, 0 to 2 after it, each a raw step or ramp of x, y (up to +-2 m), z (+-1 m before the
+  fault, +-0.3 m after it, never below 0.3 m) and psi (+-pi); the metrics measure against the
+  raw reference (an altitude error of a raw z step counts)
+
+The healthy campaign (`draw_healthy_cases`, streams of its own): the same flights, motor lags,
+masses, ceilings, steps and vehicles, no fault, 1 to 4 raw steps or ramps per flight (also from
+t = 0 in hover), noise none, the test noise or up to 3 x it, 30 s (--stop). Its summary counts the
+false alarms (`false_alarms`, the rate and its 95 % Wilson interval, per class) and lists the
+first of them; false_alarms.jsonl holds every flagged case's entry for `quadsim batch`.
 
 Engines: "native" (default) sends batches of cases to `quadsim batch`, one process per Dask
 worker process that keeps the FMUs loaded and resets them between runs; "fmpy" runs each case
@@ -32,7 +46,7 @@ a task whose worker dies is run again by Dask on another worker, so no run is lo
 appended to <out>/results.csv as tasks finish, so a campaign resumes: cases already there are
 skipped, if they are of the same build (build_id: the FMUs and the catalogue; another build's
 directory is refused, so that old rows never pass for new ones). At the end: results.csv in case
-order, summary.md, summary.json, campaign.png.
+order, summary.md, summary.json, campaign.png (the fault campaign's).
 """
 
 from __future__ import annotations
@@ -61,7 +75,7 @@ FLIGHTS = {"hover": "takeoff", "circle": "circle", "line": "line"}
 STEPS = [1e-3, 2e-3, 5e-3, 10e-3, 20e-3]
 TELL_STEP = os.environ.get("QUADFTC_TELL_STEP", "1") == "1"
 CASE_FIELDS = ["id", "rotor", "t_fault", "loss", "f_max", "f_max_x_hover", "motor_tau", "told", "mass_ratio",
-               "noise", "step", "flight", "vehicle_mass"]
+               "noise", "step", "flight", "vehicle_mass", "raw_before", "raw_after", "raw_max"]
 FIELDS = CASE_FIELDS + ["status", "detected", "t_detect", "false_alarm", "survived", "crashed", "alt_drop",
                         "horiz_max", "horiz_rms", "error"]
 
@@ -91,13 +105,94 @@ def scaled_vehicle(paper: dict, mu: float) -> dict:
     return {k: paper[k] * lam**e for k, e in VEHICLE_SCALING.items()}
 
 
+# The raw reference additions (experiments/catalog.toml: ref_steps, ref_ramps): the largest step
+# of x and y (m), of z (m) and of psi (rad); the flights' altitude (every flight is at 1 m) and
+# the lowest a raw z reference may take the vehicle.
+RAW_XY, RAW_Z, RAW_PSI = 2.0, 1.0, math.pi
+FLIGHT_Z, LOWEST_Z = 1.0, 0.3
+
+
+class RawBudget:
+    """What the raw z and psi additions of one flight may still add: the sums of each sign stay
+    within bounds, so that no combination of them in time (ramps may overlap) takes z below
+    LOWEST_Z or psi beyond +-pi."""
+
+    def __init__(self):
+        self.z, self.psi = [0.0, 0.0], [0.0, 0.0]
+
+    @staticmethod
+    def take(u: float, limit: float, lo_room: float, hi_room: float, sums: list) -> float:
+        lo, hi = max(-limit, -lo_room - sums[0]), min(limit, hi_room - sums[1])
+        v = lo + (hi - lo) * u
+        sums[v > 0] += v
+        return v
+
+
+def raw_addition(rng: np.random.Generator, t_lo: float, t_hi: float, budget: RawBudget, z_max: float = RAW_Z,
+                 at: float | None = None, ramp_end: float = math.inf) -> tuple[str, dict]:
+    """One raw addition, ("step" | "ramp", its catalogue table): at a time uniform over
+    [t_lo, t_hi] (or `at`), a ramp with probability 1/3 (over 0.1 to 3 s, ending by ramp_end),
+    moving each of x, y, z, psi with probability 1/2 (at least one): x, y uniform over +-2 m,
+    z over +-z_max and psi over +-pi within `budget`. Every addition takes the same number of
+    draws."""
+    u = rng.random(12)
+    t = float(t_lo + (t_hi - t_lo) * u[0]) if at is None else at
+    ramp = at is None and u[1] < 1.0 / 3.0
+    moves = u[2:6] < 0.5
+    if not moves.any():
+        moves[int(4 * u[6])] = True
+    x = float(RAW_XY * (2 * u[7] - 1)) if moves[0] else 0.0
+    y = float(RAW_XY * (2 * u[8] - 1)) if moves[1] else 0.0
+    z = budget.take(float(u[9]), z_max, FLIGHT_Z - LOWEST_Z, math.inf, budget.z) if moves[2] else 0.0
+    psi = budget.take(float(u[10]), RAW_PSI, math.pi, math.pi, budget.psi) if moves[3] else 0.0
+    v = {"x": x, "y": y, "z": z, "psi": psi}
+    if ramp:
+        return "ramp", {"start": t, "duration": float(min(0.1 + 2.9 * u[11], max(0.1, ramp_end - t)))} | v
+    return "step", {"at": t} | v
+
+
+def _raw_time(addition: tuple[str, dict]) -> float:
+    return addition[1]["at"] if addition[0] == "step" else addition[1]["start"]
+
+
+def raw_size(tables: list[dict]) -> float:
+    """The largest position addition (m) of any raw step or ramp."""
+    return max((max(abs(a["x"]), abs(a["y"]), abs(a["z"])) for a in tables), default=0.0)
+
+
+def fault_raw_steps(rng: np.random.Generator, t_fault: float, after: float) -> tuple[int, int, dict]:
+    """The fault campaign's raw additions of one case: 0 to 2 before the fault, from the end of
+    the take-off to 5 s before it (so that a z step has settled when the fault comes: the metrics
+    measure the altitude error against the raw reference), and 0 to 2 after it, from 0.5 s after
+    it over half the flight after it, with z steps of 0.3 m at most together (a larger raw z step
+    would be "lost", an altitude error above 0.5 m, by itself). (before, after, the entry's
+    ref_steps and ref_ramps)."""
+    n_before, n_after = (int(k) for k in rng.integers(0, 3, size=2))
+    budget = RawBudget()
+    adds = []
+    lo, hi = 4.5, t_fault - 5.0
+    for _ in range(n_before if hi >= lo else 0):
+        adds.append(raw_addition(rng, lo, hi, budget, ramp_end=t_fault - 2.0))
+    z_room = 0.3
+    for _ in range(n_after):
+        adds.append(raw_addition(rng, t_fault + 0.5, t_fault + 0.5 * after, budget, z_max=z_room))
+        z_room = max(0.0, z_room - abs(adds[-1][1]["z"]))
+    n_before = len(adds) - n_after
+    adds.sort(key=_raw_time)  # in time order, for the reader
+    tables = {"ref_steps": [a for k, a in adds if k == "step"], "ref_ramps": [a for k, a in adds if k == "ramp"]}
+    return n_before, n_after, {k: v for k, v in tables.items() if v}
+
+
 def draw_cases(n: int, seed: int, m: float, g: float, tell: bool, window=(10.0, 20.0), after=20.0,
-               vehicle_mass=None, vehicle: dict | None = None) -> list[dict]:
+               vehicle_mass=None, vehicle: dict | None = None, raw_steps: bool = True) -> list[dict]:
     """The case table: one dict per case (CASE_FIELDS and the catalogue entry under "entry").
     `vehicle_mass` (lo, hi): the vehicle scaled from `vehicle` (the controller's parameters by
-    name) to a mass ratio log-uniform over [lo, hi], the same on both FMUs."""
+    name) to a mass ratio log-uniform over [lo, hi], the same on both FMUs. `raw_steps`: raw
+    reference steps and ramps before and after the fault (fault_raw_steps), drawn from their own
+    stream: the other draws are those of the seed without them."""
     rng = np.random.Generator(np.random.PCG64(seed))
     rng_vehicle = np.random.Generator(np.random.PCG64([seed, 1]))
+    rng_raw = np.random.Generator(np.random.PCG64([seed, 2]))
     hover = m * g / 4.0
     cases = []
     for i in range(n):
@@ -129,14 +224,113 @@ def draw_cases(n: int, seed: int, m: float, g: float, tell: bool, window=(10.0, 
             veh = scaled_vehicle(vehicle, mu)
             entry["ctrl"] |= veh
             entry["plant"] |= veh | {"m": veh["m"] * mass_ratio}
+        before, after_n, raw = fault_raw_steps(rng_raw, t_fault, after) if raw_steps else (0, 0, {})
+        entry |= raw
         cases.append({"id": i, "rotor": rotor, "t_fault": t_fault, "loss": loss, "f_max": f_max, "f_max_x_hover": k,
                       "motor_tau": tau, "told": int(told), "mass_ratio": mass_ratio, "noise": int(noise),
-                      "step": step, "flight": flight, "vehicle_mass": mu, "entry": entry})
+                      "step": step, "flight": flight, "vehicle_mass": mu, "raw_before": before, "raw_after": after_n,
+                      "raw_max": raw_size(raw.get("ref_steps", []) + raw.get("ref_ramps", [])), "entry": entry})
     return cases
+
+
+# ------------------------------------------------------------------------------ healthy flights
+
+HEALTHY_CASE_FIELDS = ["id", "flight", "at_start", "n_steps", "n_ramps", "raw_max", "psi_max", "f_max",
+                       "f_max_x_hover", "motor_tau", "told", "mass_ratio", "noise", "step", "vehicle_mass"]
+HEALTHY_FIELDS = HEALTHY_CASE_FIELDS + ["status", "false_alarm", "t_flag", "flag_rotor", "max_fault_level",
+                                        "crashed", "max_tilt", "error"]
+HEALTHY_STOP = 30.0
+
+
+def noise_preset(catalog: Catalog | None = None) -> dict:
+    """The catalogue's test noise (the plant parameters of the preset "noise")."""
+    cat = catalog or Catalog.load()
+    return cat.resolve({"name": "noise", "presets": ["noise"], "reference": "hold", "stop": 1.0}).plant
+
+
+def flight_references(catalog: Catalog | None = None) -> dict:
+    """The flights' references (FLIGHTS) as the catalogue resolves them (tables)."""
+    cat = catalog or Catalog.load()
+    return {f: cat.resolve({"name": f, "reference": r, "stop": 1.0}).reference for f, r in FLIGHTS.items()}
+
+
+def draw_healthy_cases(n: int, seed: int, m: float, g: float, tell: bool, noise: dict, references: dict,
+                       vehicle_mass=None, vehicle: dict | None = None, stop: float = HEALTHY_STOP) -> list[dict]:
+    """The healthy campaign's cases (no fault; HEALTHY_CASE_FIELDS and the entry under "entry"),
+    from streams of their own (numpy PCG64 seeded with [seed, 10] and, for the vehicle,
+    [seed, 11]), in case order; case i uses plant noise seed i:
+    - flight: hover, circle or line (the fault campaign's), equally likely; with probability 1/5
+      the vehicle starts hovering at 1 m (plant z0, the flight's reference without take-off) and
+      the first raw step is there from t = 0
+    - 1 to 4 raw steps or ramps (raw_addition) from the end of the take-off to 4 s before the end
+      (`stop`, 30 s): before and during the circle and the line
+    - F_max (both FMUs) uniform over [2.2, 4.0] x hover; the motor lag, the plant mass, the
+      communication step and the vehicle (`vehicle_mass`) as the fault campaign's
+    - sensor noise: none, the test noise, or the test noise times a factor uniform over [1, 3],
+      equally likely
+    Every entry has the bound false_alarm = false: `quadsim batch` on it says whether it flags."""
+    rng = np.random.Generator(np.random.PCG64([seed, 10]))
+    rng_vehicle = np.random.Generator(np.random.PCG64([seed, 11]))
+    hover = m * g / 4.0
+    cases = []
+    for i in range(n):
+        flight = list(FLIGHTS)[int(rng.integers(0, len(FLIGHTS)))]
+        at_start = bool(rng.random() < 0.2)
+        count = int(rng.integers(1, 5))
+        budget = RawBudget()
+        adds = [raw_addition(rng, 4.5, stop - 4.0, budget, at=0.0 if at_start and j == 0 else None,
+                             ramp_end=stop - 1.0) for j in range(count)]
+        adds.sort(key=_raw_time)  # in time order, for the reader
+        k = float(rng.uniform(2.2, 4.0))
+        told = bool(rng.random() < 0.5) and tell
+        tau = float(rng.uniform(0.0, 0.050 if told else 0.020))
+        mass_ratio = float(rng.uniform(0.9, 1.1))
+        step = STEPS[int(rng.integers(0, len(STEPS)))]
+        noise_class, u = int(rng.integers(0, 3)), float(rng.uniform(1.0, 3.0))
+        scale = (0.0, 1.0, u)[noise_class]
+        mu = float(np.exp(rng_vehicle.uniform(*np.log(vehicle_mass)))) if vehicle_mass else 1.0
+        f_max = k * hover * mu
+        steps = [a for kind, a in adds if kind == "step"]
+        ramps = [a for kind, a in adds if kind == "ramp"]
+        reference = (references[flight] | {"takeoff": 0.0}) if at_start else FLIGHTS[flight]
+        entry = {
+            "name": f"healthy-{i}",
+            "presets": ["physical"],
+            "ctrl": {"F_max": f_max} | ({"motor_tau": tau} if told else {}) | ({"comm_step": step} if step > 1e-3 and TELL_STEP else {}),
+            "plant": {"F_max": f_max, "motor_tau": tau, "m": m * mass_ratio, "seed": i}
+                     | ({"z0": FLIGHT_Z} if at_start else {}) | {name: v * scale for name, v in noise.items() if scale > 0},
+            "reference": reference,
+            "step": step,
+            "stop": stop,
+            "bounds": {"false_alarm": False},
+        } | ({"ref_steps": steps} if steps else {}) | ({"ref_ramps": ramps} if ramps else {})
+        if vehicle_mass:
+            veh = scaled_vehicle(vehicle, mu)
+            entry["ctrl"] |= veh
+            entry["plant"] |= veh | {"m": veh["m"] * mass_ratio}
+        cases.append({"kind": "healthy", "id": i, "flight": flight, "at_start": int(at_start), "n_steps": len(steps),
+                      "n_ramps": len(ramps), "raw_max": raw_size(steps + ramps),
+                      "psi_max": max(abs(a["psi"]) for a in steps + ramps), "f_max": f_max, "f_max_x_hover": k,
+                      "motor_tau": tau, "told": int(told), "mass_ratio": mass_ratio, "noise": scale, "step": step,
+                      "vehicle_mass": mu, "entry": entry})
+    return cases
+
+
+def healthy_row_of(case: dict, m: dict | None = None, error: str | None = None) -> dict:
+    """A healthy run's row: the case and whether (when, which rotor) it flagged."""
+    row = {k: case[k] for k in HEALTHY_CASE_FIELDS} | {k: "" for k in HEALTHY_FIELDS if k not in HEALTHY_CASE_FIELDS}
+    if m is None:
+        return row | {"status": "failed", "error": (error or "")[:2000].replace("\n", " | ")}
+    flagged = m["first_flag_time"] is not None
+    return row | {"status": "ok", "false_alarm": int(m["false_alarm"]),
+                  "t_flag": m["first_flag_time"] if flagged else "", "flag_rotor": m["first_flag_rotor"] if flagged else "",
+                  "max_fault_level": m["max_fault_level"], "crashed": int(m["crashed"]), "max_tilt": m["max_tilt_deg"]}
 
 
 def row_of(case: dict, m: dict | None = None, error: str | None = None) -> dict:
     """A result row: the case and what the run gave (or its error)."""
+    if case.get("kind") == "healthy":
+        return healthy_row_of(case, m, error)
     row = {k: case[k] for k in CASE_FIELDS} | {k: "" for k in FIELDS if k not in CASE_FIELDS}
     if m is None:
         return row | {"status": "failed", "error": (error or "")[:2000].replace("\n", " | ")}
@@ -327,6 +521,8 @@ GROUPS = {
     "effective delay": _delay,
     "vehicle": lambda r: (lambda a, b: (a, f"vehicle mass {b} x the paper's"))(
         *band(float(r.get("vehicle_mass") or 1.0), VEHICLE_EDGES)),
+    "raw steps": lambda r: (lambda b, a: ((b, a), f"raw steps and ramps: {b} before, {a} after the fault"))(
+        int(r.get("raw_before") or 0), int(r.get("raw_after") or 0)),
 }
 VEHICLE_EDGES = [0.0, 0.5, 1.0, 2.0, 3.0, math.inf]
 
@@ -344,6 +540,8 @@ def summarise(rows: list[dict]) -> dict:
     for g, key in GROUPS.items():
         if g == "vehicle" and all(float(r.get("vehicle_mass") or 1.0) == 1.0 for r in ok):
             continue  # the paper's vehicle only
+        if g == "raw steps" and not any(int(r.get("raw_before") or 0) + int(r.get("raw_after") or 0) for r in ok):
+            continue  # --raw-steps no
         by = {}
         for r in ok:
             by.setdefault(key(r), []).append(r)
@@ -373,6 +571,100 @@ def summary_markdown(s: dict) -> str:
               f"{100 * s['detection_rate_total_losses']:.1f} %; detection time (ms): "
               + (", ".join(f"{k} {v:.1f}" for k, v in s["detection_time_ms"].items()) or "-")]
     return "\n".join(lines) + "\n"
+
+
+RAW_EDGES = [0.0, 0.2, 0.5, 1.0, 2.0]
+PSI_EDGES = [0.0, 0.5, 1.5, math.pi]
+
+
+def _noise(r):
+    x = float(r["noise"])
+    if x in (0.0, 1.0):
+        return x, "no noise" if x == 0.0 else "the test noise"
+    a, b = band(x, [1.0, 2.0, 3.0])
+    return a + 0.5, f"the test noise x {b}"
+
+
+HEALTHY_GROUPS = {
+    "step size": lambda r: (lambda a, b: (a, f"largest raw x/y/z addition {b} m"))(*band(float(r["raw_max"]), RAW_EDGES)),
+    "yaw step": lambda r: (lambda a, b: (a, f"largest raw psi addition {b} rad"))(*band(float(r["psi_max"]), PSI_EDGES)),
+    "step count": lambda r: ((int(r["n_steps"]), int(r["n_ramps"])), f"{r['n_steps']} steps, {r['n_ramps']} ramps"),
+    "start": lambda r: (int(r["at_start"]), "a raw step from t = 0 (in hover at 1 m)" if int(r["at_start"])
+                        else "take-off, then the raw additions"),
+    "motor lag": _tau,
+    "communication step": lambda r: (float(r["step"]), f"step {1e3 * float(r['step']):g} ms"),
+    "flight": lambda r: (list(FLIGHTS).index(r["flight"]), f"flight {r['flight']}"),
+    "noise": _noise,
+    "F_max": lambda r: (lambda a, b: (a, f"F_max {b} x hover"))(*band(float(r["f_max_x_hover"]), FMAX_EDGES)),
+    "vehicle": GROUPS["vehicle"],
+}
+FIRST_FALSE_ALARMS = 10
+
+
+def summarise_healthy(rows: list[dict], cases: list[dict] | None = None) -> dict:
+    """The false alarms of a healthy campaign: their count, the rate with its 95 % Wilson
+    interval (its upper end: what the runs exclude), per class, and the first
+    FIRST_FALSE_ALARMS of them with their parameters and (given `cases`) their entries."""
+    ok = [r for r in rows if r["status"] == "ok"]
+
+    def rate(sel):
+        k = sum(int(r["false_alarm"]) for r in sel)
+        p, lo, hi = wilson(k, len(sel))
+        return {"n": len(sel), "false_alarms": k, "rate": p, "ci95": [lo, hi]}
+
+    all_ = rate(ok)
+    out = {"kind": "healthy", "runs": len(rows), "completed": len(ok), "failed_runs": len(rows) - len(ok),
+           "false_alarms": all_["false_alarms"], "false_alarm_rate": all_["rate"], "false_alarm_ci95": all_["ci95"],
+           "false_alarm_upper95": all_["ci95"][1], "crashes": sum(int(r["crashed"]) for r in ok), "groups": {}}
+    for g, key in HEALTHY_GROUPS.items():
+        if g == "vehicle" and all(float(r.get("vehicle_mass") or 1.0) == 1.0 for r in ok):
+            continue
+        by = {}
+        for r in ok:
+            by.setdefault(key(r), []).append(r)
+        out["groups"][g] = {label: rate(v) for (_, label), v in sorted(by.items())}
+    by_id = {c["id"]: c for c in cases or []}
+    first = []
+    for r in [r for r in ok if r["false_alarm"] == "1"][:FIRST_FALSE_ALARMS]:
+        c = {k: r[k] for k in HEALTHY_CASE_FIELDS + ["t_flag", "flag_rotor", "max_fault_level"]}
+        if int(r["id"]) in by_id:
+            c["entry"] = by_id[int(r["id"])]["entry"]
+        first.append(c)
+    out["first_false_alarms"] = first
+    return out
+
+
+def _pct(p: float) -> str:
+    return "-" if math.isnan(p) else f"{100 * p:.3g} %"
+
+
+def healthy_markdown(s: dict) -> str:
+    def fmt(r):
+        return f"{r['false_alarms']}/{r['n']}, {_pct(r['rate'])}, 95 % upper bound {_pct(r['ci95'][1])}" if r["n"] else "-"
+
+    lines = [f"healthy runs: {s['runs']} ({s['completed']} completed, {s['failed_runs']} failed to run)", "",
+             f"false alarms: {s['false_alarms']} of {s['completed']} ({_pct(s['false_alarm_rate'])}; 95 % Wilson "
+             f"interval [{_pct(s['false_alarm_ci95'][0])}, {_pct(s['false_alarm_ci95'][1])}]); crashes: {s['crashes']}",
+             "", "| class | false alarms/runs, rate, 95 % upper bound |", "|---|---|"]
+    for g in s["groups"].values():
+        lines += [f"| {k} | {fmt(v)} |" for k, v in g.items()]
+    if s["first_false_alarms"]:
+        lines += ["", f"The first {len(s['first_false_alarms'])} false alarms (each case's entry is a line of "
+                  "false_alarms.jsonl, and in summary.json; replay: `quadsim batch --trace-dir DIR false_alarms.jsonl`):",
+                  "", "| case | flight | raw additions | lag | step | noise | flag |", "|---|---|---|---|---|---|---|"]
+        for c in s["first_false_alarms"]:
+            e = c.get("entry", {})
+            raw = "; ".join([f"step at {a['at']:.3f} s: " + _raw(a) for a in e.get("ref_steps", [])]
+                            + [f"ramp {a['start']:.3f} s + {a['duration']:.2f} s: " + _raw(a) for a in e.get("ref_ramps", [])])
+            lag = f"{1e3 * float(c['motor_tau']):.1f} ms " + ("told" if c["told"] == "1" else "not told")
+            lines.append(f"| {c['id']} | {c['flight']}{' from hover' if c['at_start'] == '1' else ''} | {raw} | {lag} | "
+                         f"{1e3 * float(c['step']):g} ms | x {float(c['noise']):.2f} | rotor {c['flag_rotor']} at "
+                         f"{float(c['t_flag']):.3f} s |")
+    return "\n".join(lines) + "\n"
+
+
+def _raw(a: dict) -> str:
+    return ", ".join(f"{k} {a[k]:+.3f}" for k in ("x", "y", "z", "psi") if a[k] != 0.0)
 
 
 def _survival(a, v, s, edges, label, cap=math.inf):
@@ -462,24 +754,42 @@ def build_id() -> str:
 def run_campaign(runs: int, seed: int, out: Path, scheduler: str | None = None, workers: int | None = None,
                  window=(10.0, 20.0), after: float = 20.0, engine: str = "native", tell_motor_tau: str = "auto",
                  batch: int | None = None, inject_failure: list[int] = (), progress: bool = True,
-                 vehicle_mass=None) -> dict:
+                 vehicle_mass=None, raw_steps: bool = True, healthy: bool = False, stop: float = HEALTHY_STOP,
+                 overrides: dict | None = None) -> dict:
+    """The fault campaign, or with `healthy` the healthy one (draw_healthy_cases: `stop` is its
+    flights' length; window, after and raw_steps are the fault campaign's). `overrides`:
+    {"ctrl": {..}, "plant": {..}}, parameters set in every run (a testing aid: a mismatch that
+    flags)."""
     from dask.distributed import Client, LocalCluster, as_completed
 
     out.mkdir(parents=True, exist_ok=True)
     results = out / "results.csv"
     d = controller_defaults(fmu_path("quadftc"))
     tell = d["motor_tau"] if tell_motor_tau == "auto" else tell_motor_tau == "yes"
-    meta = {"runs": runs, "seed": seed, "window": list(window), "after": after, "tell_motor_tau": tell,
-            "build": build_id()} | ({"vehicle_mass": list(vehicle_mass)} if vehicle_mass else {})
+    meta = {"runs": runs, "seed": seed, "tell_motor_tau": tell, "build": build_id()}
+    meta |= {"kind": "healthy", "stop": stop} if healthy else {"window": list(window), "after": after}
+    # (without raw steps a fault campaign's directory is the one a build before them wrote)
+    meta |= ({"vehicle_mass": list(vehicle_mass)} if vehicle_mass else {}) | (
+        {"raw_steps": True} if raw_steps and not healthy else {}) | ({"overrides": overrides} if overrides else {})
     meta_path = out / "campaign.json"
     if meta_path.exists() and results.exists():
         old = json.loads(meta_path.read_text())
-        keys = ("seed", "window", "after", "tell_motor_tau", "build", "vehicle_mass")
+        keys = ("kind", "seed", "window", "after", "stop", "tell_motor_tau", "build", "vehicle_mass", "raw_steps",
+                "overrides")
         if {k: old.get(k) for k in keys} != {k: meta.get(k) for k in keys}:
             raise SystemExit(f"{out} holds a campaign with other settings or of other FMUs ({old}, now {meta}); "
                              "use another --out or remove it")
     meta_path.write_text(json.dumps(meta))
-    cases = draw_cases(runs, seed, d["m"], d["g"], tell, window, after, vehicle_mass, d["vehicle"])
+    if healthy:
+        cat = Catalog.load()
+        cases = draw_healthy_cases(runs, seed, d["m"], d["g"], tell, noise_preset(cat), flight_references(cat),
+                                   vehicle_mass, d["vehicle"], stop)
+    else:
+        cases = draw_cases(runs, seed, d["m"], d["g"], tell, window, after, vehicle_mass, d["vehicle"], raw_steps)
+    fields = HEALTHY_FIELDS if healthy else FIELDS
+    for c in cases:
+        for side, params in (overrides or {}).items():
+            c["entry"][side] |= params
     for i in inject_failure:  # a testing aid: a mass below the FMU's minimum, which it must reject
         cases[i]["entry"]["plant"]["m"] = 0.0
     done = {int(r["id"]) for r in read_rows(results)}
@@ -504,7 +814,7 @@ def run_campaign(runs: int, seed: int, out: Path, scheduler: str | None = None, 
                 futures[client.submit(run_batch, chunk, payload, engine, key=key, pure=False)] = chunk
             new_file = not results.exists()
             with open(results, "a", newline="") as f:
-                w = csv.DictWriter(f, fieldnames=FIELDS)
+                w = csv.DictWriter(f, fieldnames=fields)
                 if new_file:
                     w.writeheader()
                 bar = None
@@ -528,9 +838,17 @@ def run_campaign(runs: int, seed: int, out: Path, scheduler: str | None = None, 
             cluster.close()
     rows = sorted(read_rows(results), key=lambda r: int(r["id"]))
     with open(results, "w", newline="") as f:  # in case order, for comparison
-        w = csv.DictWriter(f, fieldnames=FIELDS)
+        w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()
         w.writerows(rows)
+    if healthy:
+        s = summarise_healthy(rows, cases)
+        flagged = {int(r["id"]) for r in rows if r["status"] == "ok" and r["false_alarm"] == "1"}
+        with open(out / "false_alarms.jsonl", "w") as f:  # each a case for `quadsim batch`
+            f.writelines(json.dumps(c["entry"]) + "\n" for c in cases if c["id"] in flagged)
+        (out / "summary.json").write_text(json.dumps(s, indent=2))
+        (out / "summary.md").write_text(healthy_markdown(s))
+        return s
     s = summarise(rows)
     (out / "summary.json").write_text(json.dumps(s, indent=2))
     (out / "summary.md").write_text(summary_markdown(s))
@@ -546,20 +864,28 @@ def main(argv=None):
     ap.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a LocalCluster)")
     ap.add_argument("--workers", type=int, help="LocalCluster workers (default: one per core)")
     ap.add_argument("--batch", type=int, help="cases per Dask task (default: up to 16 native, 1 fmpy)")
-    ap.add_argument("--out", type=Path, default=ROOT / "target" / "campaign")
+    ap.add_argument("--out", type=Path, help="default: target/campaign (--healthy: target/healthy)")
     ap.add_argument("--fault-window", type=float, nargs=2, default=(10.0, 20.0))
     ap.add_argument("--after", type=float, default=20.0, help="seconds flown after the fault")
     ap.add_argument("--tell-motor-tau", choices=["auto", "yes", "no"], default="auto",
                     help="tell the controller the plant's motor lag in half the runs (auto: if quadftc.fmu has motor_tau)")
     ap.add_argument("--vehicle-mass", type=float, nargs=2, metavar=("LO", "HI"),
                     help="fly vehicles scaled from the paper's to a mass ratio log-uniform over [LO, HI]")
+    ap.add_argument("--raw-steps", choices=["yes", "no"], default="yes",
+                    help="raw reference steps and ramps before and after the fault (no: the cases of a build "
+                    "before them, seed for seed)")
+    ap.add_argument("--healthy", action="store_true",
+                    help="the healthy campaign: no fault, raw reference steps and ramps; counts every flag")
+    ap.add_argument("--stop", type=float, default=HEALTHY_STOP, help="--healthy: each flight's length (s)")
     ap.add_argument("--inject-failure", type=int, nargs="*", default=[], help="case ids to corrupt (testing aid)")
     a = ap.parse_args(argv)
+    out = a.out or ROOT / "target" / ("healthy" if a.healthy else "campaign")
     t0 = time.time()
-    s = run_campaign(a.runs, a.seed, a.out, a.scheduler, a.workers, tuple(a.fault_window), a.after, a.engine,
-                     a.tell_motor_tau, a.batch, a.inject_failure, vehicle_mass=a.vehicle_mass)
-    print(summary_markdown(s))
-    print(f"{s['runs']} runs in {a.out} ({time.time() - t0:.0f} s wall clock)")
+    s = run_campaign(a.runs, a.seed, out, a.scheduler, a.workers, tuple(a.fault_window), a.after, a.engine,
+                     a.tell_motor_tau, a.batch, a.inject_failure, vehicle_mass=a.vehicle_mass,
+                     raw_steps=a.raw_steps == "yes", healthy=a.healthy, stop=a.stop)
+    print(healthy_markdown(s) if a.healthy else summary_markdown(s))
+    print(f"{s['runs']} runs in {out} ({time.time() - t0:.0f} s wall clock)")
 
 
 if __name__ == "__main__":

@@ -325,7 +325,7 @@ fn main() -> ExitCode {
             }),
         Some("results") => results::results(), // docs/results.md from what the tasks above left in target/
         _ => Err("usage: cargo xtask fmu [--platform linux64|linux|all] | xml | test [pytest args] | wintest | \
-            aarch64test | demo [experiment..] | bench | campaign [--runs N --seed S ..] | results"
+            aarch64test | demo [experiment..] | bench | campaign [--healthy] [--runs N --seed S ..] | results"
             .into()),
     };
     match r {
