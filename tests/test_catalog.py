@@ -12,9 +12,7 @@ from quadftc_sim.metrics import agree, evaluate
 from quadftc_sim.native import load_trace, run_batch
 
 CAT = Catalog.load()
-# Issue 31's acceptance tests (tagged "issue31") fail on today's controller: tests/test_raw_refs.py
-# flies them as expected failures.
-NAMES = [e["name"] for e in CAT.entries if "issue31" not in e.get("tags", [])]
+NAMES = [e["name"] for e in CAT.entries]
 
 
 def mean(tr, col, a, b):

@@ -2,8 +2,8 @@
 them: they reach the controller at their time (the command of that communication point answers
 them, the points before are those of the flight without them, to the bit), in each of x, y, z
 and psi, also from t = 0; both engines (quadsim batch and fmpy flying `quadsim schedule`) fly
-them alike; and issue 31's acceptance tests, the catalogue's entries tagged "issue31", which
-today's controller fails (expected failures until the controller survives raw steps)."""
+them alike; and the catalogue's entries tagged "issue31" (a raw step a user types first, and a
+total loss after one), which raise no flag in healthy flight and fly the loss."""
 import math
 
 import numpy as np
@@ -98,10 +98,23 @@ def test_the_acceptance_entries_are_the_issues_cases():
         assert s.plant["F_max"] == s.ctrl["F_max"] and s.plant["z0"] == 1.0, name
 
 
-@pytest.mark.xfail(strict=False, reason="issue 31: today's controller flags a healthy rotor after a raw step; "
-                   "remove this mark when the controller survives raw steps")
 @pytest.mark.parametrize("name", ISSUE31)
 def test_issue31_acceptance(name):
     [row] = run_batch([CAT.entry(name)])
     assert row["status"] == "ok", row
     assert row["violations"] == [], row["violations"]
+
+
+@pytest.mark.parametrize("name", [n for n in ISSUE31 if not CAT.spec(n).faults])
+def test_shaped_steps_keep_the_rotors_off_their_limits_raw_ones_saturate_them(name):
+    # what the shaping does for these entries: fed raw (shape_references = false) the step
+    # drives rotors to 0 or F_max, the transient the diagnosis once read as a lost rotor
+    e = CAT.entry(name)
+    f_max = CAT.spec(name).ctrl["F_max"]
+    [shaped] = run_batch([e])
+    e["ctrl"] = dict(e.get("ctrl", {})) | {"shape_references": False}
+    [raw] = run_batch([e])
+    assert shaped["status"] == raw["status"] == "ok"
+    m, r = shaped["metrics"], raw["metrics"]
+    assert 0.0 < m["min_cmd"] and m["max_cmd"] < f_max, m
+    assert r["min_cmd"] == 0.0 or r["max_cmd"] >= f_max, r
