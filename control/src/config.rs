@@ -74,6 +74,8 @@ pub struct Config {
     pub rotor_reaction: bool,
     /// Raw jumps of the references are flown as a bounded motion (control::shape)
     pub shape_references: bool,
+    /// the plant's rotor and parasitic drag as the controller is told it (fed forward)
+    pub aero: quad_model::aero::Aero,
 }
 
 impl Config {

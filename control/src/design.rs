@@ -81,6 +81,7 @@ impl Design {
     /// The design of `cfg`, or why `cfg` has none.
     pub fn new(cfg: &Config) -> Result<Self, String> {
         cfg.vehicle.check()?;
+        cfg.aero.check()?;
         let v = &cfg.vehicle;
         if !(cfg.ts.is_finite() && cfg.ts > 0.0) {
             return Err(format!("the sample time Ts = {} is not a positive number", cfg.ts));

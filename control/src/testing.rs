@@ -39,6 +39,7 @@ pub fn config() -> Config {
         partial_losses: true,
         rotor_reaction: true,
         shape_references: true,
+        aero: Default::default(),
     }
 }
 

@@ -198,3 +198,39 @@ fn a_row_holds_the_command_the_plant_holds_over_its_step_and_the_flag_decided_on
     );
     assert_survives(&e, &m, false);
 }
+
+/// A plant with the rotor and parasitic drag of a vehicle of this size (docs/wind.md) on the
+/// 3 m/s line, total loss of rotor 3 at cruise speed: the controller told the drag feeds it
+/// forward and tracks the line within 1 cm (0.12 m behind it, not told); both fly the loss.
+#[test]
+fn the_drag_the_controller_is_told_is_fed_forward_at_cruise_speed() {
+    quad_testkit::needs_fmus!();
+    let drag = [
+        ("rotor_drag_x", 0.29),
+        ("rotor_drag_y", 0.29),
+        ("rotor_drag_z", 0.57),
+        ("parasitic_drag_x", 0.009),
+        ("parasitic_drag_y", 0.009),
+        ("parasitic_drag_z", 0.018),
+    ];
+    let with = |told: bool| {
+        let e = Experiment::of("line_physical_mode2").named(&format!("line_drag_told{told}"));
+        drag.iter().fold(e, |e, &(n, x)| {
+            let e = e.plant(n, x);
+            if told {
+                e.ctrl(n, x)
+            } else {
+                e
+            }
+        })
+    };
+    let (_, untold) = run(&with(false));
+    let (_, told) = run(&with(true));
+    assert!(untold.mean_horiz_err_last10 > 0.05, "not told: {}", untold.mean_horiz_err_last10);
+    assert!(told.mean_horiz_err_last10 < 0.01, "told: {}", told.mean_horiz_err_last10);
+    for m in [&untold, &told] {
+        assert_eq!(m.detected_rotor, 3);
+        assert!(!m.lost && m.stable && !m.false_alarm, "{m:?}");
+    }
+    assert!(told.horiz_rms_after_fault < 0.5 * untold.horiz_rms_after_fault);
+}

@@ -6,7 +6,7 @@
 //! The known translational drag K4..K6 is compensated in the commanded acceleration; the tilt is
 //! limited (docs/equations.md: 0.5 rad) and the integral is bounded.
 
-use nalgebra::Vector3;
+use nalgebra::{UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 /// The share of the available acceleration the horizontal keeps when the vertical asks for all of
@@ -176,8 +176,16 @@ pub fn set_points(
     let (e, de) = (inp.euler, inp.euler_rates);
     let airborne = inp.pos[2] > 0.01 || refs.r[2] > 0.01;
     let acc_max = s.thrust_available(cfg, g) / v.m;
-    let (r, dr, ddr) = (&refs.r, &refs.dr, &refs.ddr);
-    let sp = s.pid.step(&g.pos, &inp.pos, &inp.vel, r, dr, ddr, e[2], v.m, v.g, &v.k_tr, ts, airborne, acc_max);
+    let (r, dr) = (&refs.r, &refs.dr);
+    // The rotor and parasitic drag the controller is told (Config::aero), fed forward as K4..K6
+    // are, against the ground velocity: the airspeed is not measured, so a wind's share is left
+    // to the loop's integral (docs/wind.md).
+    let ddr = if cfg.aero.is_zero() {
+        refs.ddr
+    } else {
+        refs.ddr - cfg.aero.force(&UnitQuaternion::from_euler_angles(e[0], e[1], e[2]), &inp.vel) / v.m
+    };
+    let sp = s.pid.step(&g.pos, &inp.pos, &inp.vel, r, dr, &ddr, e[2], v.m, v.g, &v.k_tr, ts, airborne, acc_max);
     let wn = d.lags.filter.map(|f| g.filter_wn * f);
     s.filt[0].step(sp.phi_d, wn[0], ts);
     s.filt[1].step(sp.theta_d, wn[1], ts);

@@ -561,6 +561,17 @@ variable_table! { V, OWN;
         0.05,
         "Shaped references: the smallest jump shaped [m, rad] (beyond the feed-forward velocity)"
     ).tunable().min(0.0),
+    RotorDragX = Variable::parameter("rotor_drag_x", RotorDragX, "N.s/m", 0.0, "The plant's rotor drag dx (fed forward)")
+        .min(0.0),
+    RotorDragY = Variable::parameter("rotor_drag_y", RotorDragY, "N.s/m", 0.0, "The plant's rotor drag dy").min(0.0),
+    RotorDragZ = Variable::parameter("rotor_drag_z", RotorDragZ, "N.s/m", 0.0, "The plant's rotor drag dz").min(0.0),
+    ParasiticDragX =
+        Variable::parameter("parasitic_drag_x", ParasiticDragX, "N.s2/m2", 0.0, "The plant's parasitic drag cx (fed forward)")
+            .min(0.0),
+    ParasiticDragY =
+        Variable::parameter("parasitic_drag_y", ParasiticDragY, "N.s2/m2", 0.0, "The plant's parasitic drag cy").min(0.0),
+    ParasiticDragZ =
+        Variable::parameter("parasitic_drag_z", ParasiticDragZ, "N.s2/m2", 0.0, "The plant's parasitic drag cz").min(0.0),
 }
 
 static TABLE: [Variable; V::COUNT + 15] = with_vehicle(OWN);
@@ -638,6 +649,10 @@ pub fn config(io: &Store) -> Config {
         partial_losses: io.boolean(V::PartialLosses),
         rotor_reaction: io.boolean(V::RotorReaction),
         shape_references: io.boolean(V::ShapeReferences),
+        aero: quad_model::aero::Aero {
+            rotor_drag: v3(io, V::RotorDragX, V::RotorDragY, V::RotorDragZ),
+            parasitic: v3(io, V::ParasiticDragX, V::ParasiticDragY, V::ParasiticDragZ),
+        },
     }
 }
 
