@@ -95,7 +95,8 @@ pub type Body<T> = Result<T, String>;
 struct Slot {
     /// 0 Real, 1 Integer, 2 Boolean, 3 String; NONE: no variable.
     ty: u8,
-    /// Bit per state: settable in Instantiated (1), InitializationMode (2), StepMode (4).
+    /// Bit per state: settable in Instantiated (1), InitializationMode (2), StepMode and Event
+    /// Mode (4), Continuous-Time Mode (8: inputs only).
     settable: u8,
     input: bool,
     min: f64,
@@ -110,7 +111,8 @@ fn state_bit(s: State) -> u8 {
     match s {
         State::Instantiated => 1,
         State::InitializationMode => 2,
-        State::StepMode => 4,
+        State::StepMode | State::EventMode => 4,
+        State::ContinuousTimeMode => 8,
         _ => 0,
     }
 }
@@ -133,6 +135,9 @@ fn slot_of(v: &Variable) -> Slot {
         }
         if input || (v.causality == Causality::Parameter && v.variability == Variability::Tunable) {
             settable |= 4;
+        }
+        if input {
+            settable |= 8;
         }
     }
     let (min, max) = match v.ty {
@@ -215,6 +220,8 @@ pub struct Instance<M: Model, D: Dialect> {
     resource_dir: Option<PathBuf>,
     /// Every FMU state this instance made and the importer has not freed; dropped with it.
     states: Vec<Box<Snapshot<M>>>,
+    /// Co-Simulation or Model Exchange (crate::me), chosen at instantiation.
+    interface: crate::me::Interface,
     dialect: PhantomData<D>,
 }
 
@@ -263,6 +270,7 @@ impl<M: Model, D: Dialect> Instance<M, D> {
             model: M::new(),
             resource_dir: None,
             states: Vec::new(),
+            interface: crate::me::Interface::CoSimulation,
             dialect: PhantomData,
         })
     }
@@ -301,6 +309,43 @@ impl<M: Model, D: Dialect> Instance<M, D> {
     /// The value reference of the independent variable, if the standard lists one.
     pub fn time_vr(&self) -> Option<u32> {
         self.time_vr
+    }
+    /// The interface the instance was made for.
+    pub fn interface(&self) -> crate::me::Interface {
+        self.interface
+    }
+    /// Chooses the interface (at instantiation, before any other call).
+    pub fn set_interface(&mut self, i: crate::me::Interface) {
+        self.interface = i;
+    }
+    pub fn start_time(&self) -> f64 {
+        self.start_time
+    }
+    pub(crate) fn model_mut(&mut self) -> &mut M {
+        &mut self.model
+    }
+    pub(crate) fn set_state(&mut self, s: State) {
+        self.state = s;
+    }
+    pub(crate) fn set_time_value(&mut self, t: f64) {
+        self.time = t;
+    }
+    /// The values, the model and the logger, borrowed at once.
+    pub(crate) fn parts(&mut self) -> (&mut Store, &mut M, &mut Logger) {
+        (&mut self.store, &mut self.model, &mut self.logger)
+    }
+    /// The states, time or inputs changed: the next getter refreshes the outputs first.
+    pub(crate) fn mark_dirty(&mut self) {
+        self.dirty = true;
+    }
+    pub(crate) fn clear_dirty(&mut self) {
+        self.dirty = false;
+    }
+    pub(crate) fn check_computed_reals(&self) -> Result<(), String> {
+        self.check_computed()
+    }
+    pub(crate) fn ensure_initialized_pub(&mut self) -> Result<(), String> {
+        self.ensure_initialized()
     }
 
     pub fn log(&mut self, level: Level, cat: Category, args: std::fmt::Arguments) {
@@ -374,11 +419,15 @@ impl<M: Model, D: Dialect> Instance<M, D> {
         Ok(())
     }
 
-    /// Initializes the model and enters Step Mode (no event mode), with a log line.
+    /// Initializes the model and enters Step Mode (Co-Simulation) or Event Mode (Model
+    /// Exchange), with a log line.
     pub fn exit_initialization_mode(&mut self, name: &str) -> Body<()> {
         self.dirty = true;
         self.ensure_initialized()?;
-        self.state = State::StepMode;
+        self.state = match self.interface {
+            crate::me::Interface::CoSimulation => State::StepMode,
+            crate::me::Interface::ModelExchange => State::EventMode,
+        };
         let t = self.time;
         self.log(Level::Ok, Category::EVENTS, format_args!("{name}: initialized at t = {}", Time(t)));
         Ok(())
@@ -406,10 +455,16 @@ impl<M: Model, D: Dialect> Instance<M, D> {
     /// Runs initialize() if a setter changed something since it last ran; between steps,
     /// Model::answer if an input was set since the last step or answer (direct feedthrough).
     fn ensure_initialized(&mut self) -> Result<(), String> {
-        if self.dirty && matches!(self.state, State::InitializationMode | State::StepMode) {
+        let me = matches!(self.state, State::EventMode | State::ContinuousTimeMode);
+        if self.dirty && (me || matches!(self.state, State::InitializationMode | State::StepMode)) {
             let mut log = Log::new(&mut self.logger);
             if self.state == State::InitializationMode {
                 self.model.initialize(&mut self.store, self.start_time, &mut log).map_err(|e| e.0)?;
+            } else if me {
+                // Model Exchange: the outputs of the states, time and inputs now.
+                let t = self.time;
+                let c = self.model.continuous().ok_or("the model has no continuous part")?;
+                c.refresh(&mut self.store, t).map_err(|e| e.0)?;
             } else {
                 self.model.answer(&mut self.store, self.time, &mut log).map_err(|e| e.0)?;
             }
@@ -696,6 +751,15 @@ impl<M: Model, D: Dialect> Instance<M, D> {
         }
         if !s.state.restorable() {
             return Err(format!("the state was saved in state {}, which cannot be restored", D::state_name(s.state)));
+        }
+        let me_state = matches!(s.state, State::EventMode | State::ContinuousTimeMode);
+        let cs_state = s.state == State::StepMode;
+        let me = self.interface == crate::me::Interface::ModelExchange;
+        if (me_state && !me) || (cs_state && me) {
+            return Err(format!(
+                "the state was saved in state {} by an instance of the other interface",
+                D::state_name(s.state)
+            ));
         }
         let time_ok = |t: f64| t.is_finite() && t.abs() <= MAX_TIME;
         if !time_ok(s.time) || !time_ok(s.start_time) || s.time < s.start_time {

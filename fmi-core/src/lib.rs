@@ -36,6 +36,8 @@ pub mod instance;
 #[deny(unsafe_code)]
 pub mod logging;
 #[deny(unsafe_code)]
+pub mod me;
+#[deny(unsafe_code)]
 pub mod model;
 #[deny(unsafe_code)]
 pub mod snapshot;
@@ -51,6 +53,7 @@ pub mod xml;
 
 pub use instance::{Body, Error, FmuState, Instance};
 pub use logging::{Category, Level, Log, LogMessage};
+pub use me::{Continuous, EventUpdate, Interface, MeInfo, StepEnd};
 pub use model::{
     concat3, Causality, DependencyKind, Initial, Model, ModelError, ModelInfo, Start, Store, Type, Variability,
     Variable,

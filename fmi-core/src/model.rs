@@ -497,4 +497,13 @@ pub trait Model: Clone + Send + Serialize + for<'de> Deserialize<'de> + 'static 
         let _ = (io, t, h);
         Ok(())
     }
+    /// The continuous states and event indicators of a model with a Model Exchange interface
+    /// (crate::me); None (the default): Co-Simulation only.
+    fn model_exchange() -> Option<&'static crate::me::MeInfo> {
+        None
+    }
+    /// The model's continuous part (Some whenever [`Model::model_exchange`] is).
+    fn continuous(&mut self) -> Option<&mut dyn crate::me::Continuous> {
+        None
+    }
 }

@@ -20,6 +20,10 @@ pub enum State {
     Error,
     /// Never entered: the runtime returns no Fatal.
     Fatal,
+    /// Model Exchange: Event Mode (after initialization and at events).
+    EventMode,
+    /// Model Exchange: Continuous-Time Mode (the importer's solver integrates).
+    ContinuousTimeMode,
 }
 
 impl State {
@@ -33,6 +37,8 @@ impl State {
             State::Terminated => 6,
             State::Error => 7,
             State::Fatal => 8,
+            State::EventMode => 9,
+            State::ContinuousTimeMode => 10,
         }
     }
     fn from_code(c: u8) -> Option<State> {
@@ -43,6 +49,8 @@ impl State {
             6 => State::Terminated,
             7 => State::Error,
             8 => State::Fatal,
+            9 => State::EventMode,
+            10 => State::ContinuousTimeMode,
             _ => return None,
         })
     }
@@ -129,7 +137,7 @@ macro_rules! dialect {
 
         impl $d {
             /// The standard's state of each state the core enters, in the order of fmi_core::State.
-            pub const ENTERED: [$state; 6] = [$($state::$entered),*];
+            pub const ENTERED: [$state; 8] = [$($state::$entered),*];
         }
 
         impl $state {

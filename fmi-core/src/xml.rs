@@ -290,6 +290,49 @@ pub struct Header<'a> {
     pub generation_tool: &'a str,
     /// The CoSimulation element's capability flags, after modelIdentifier.
     pub co_simulation: &'a [(&'a str, &'a str)],
+    /// The ModelExchange element's capability flags (None: Co-Simulation only), and attributes
+    /// of the root after variableNamingConvention (FMI 2.0: numberOfEventIndicators).
+    pub model_exchange: Option<ModelExchangeHeader<'a>>,
+}
+
+/// What a model with a Model Exchange interface adds to the header.
+pub struct ModelExchangeHeader<'a> {
+    pub flags: Vec<(&'a str, String)>,
+    pub root: Vec<(&'a str, String)>,
+}
+
+/// The ModelExchange element (before CoSimulation, as both schemas order them).
+pub fn model_exchange_element(w: &mut XmlWriter, info: &ModelInfo, me: &ModelExchangeHeader) {
+    let mut e = BytesStart::new("ModelExchange").with_attributes([("modelIdentifier", info.model_identifier)]);
+    e.extend_attributes(me.flags.iter().map(|(k, v)| (*k, v.as_str())));
+    ev(w, Event::Empty(e));
+}
+
+/// The Model Exchange description of `M`, if it has one, after checking it against the table:
+/// states and derivatives are continuous Real locals or outputs, each named once, and the
+/// event indicators are Real variables.
+pub fn checked_model_exchange<M: Model>() -> Option<&'static crate::me::MeInfo> {
+    let me = M::model_exchange()?;
+    let vars = M::variables();
+    let var = |vr: u32| vars.iter().find(|v| v.vr == vr);
+    let mut seen = std::collections::HashSet::new();
+    assert_eq!(me.states.len(), me.derivatives.len(), "one derivative per state");
+    for &x in me.states {
+        for vr in [x, me.derivatives[me.states.iter().position(|&s| s == x).expect("a state")]] {
+            let v = var(vr).unwrap_or_else(|| panic!("state or derivative value reference {vr} is not in the table"));
+            assert!(
+                matches!(v.ty, Type::Real { .. }) && v.variability == Variability::Continuous,
+                "{} must be a continuous Real to be a state or derivative",
+                v.name
+            );
+            assert!(seen.insert(vr), "{} is named twice among the states and derivatives", v.name);
+        }
+    }
+    for &vr in me.event_indicators {
+        let v = var(vr).unwrap_or_else(|| panic!("event indicator value reference {vr} is not in the table"));
+        assert!(matches!(v.ty, Type::Real { .. }), "event indicator {} must be a Real", v.name);
+    }
+    Some(me)
 }
 
 /// The writer the standards' closures write their elements with.
@@ -323,7 +366,14 @@ pub fn model_description_skeleton<M: Model>(
         ("generationTool", h.generation_tool),
         ("variableNamingConvention", "flat"),
     ]);
+    let mut root = root;
+    if let Some(me) = &h.model_exchange {
+        root.extend_attributes(me.root.iter().map(|(k, v)| (*k, v.as_str())));
+    }
     ev(&mut w, Event::Start(root));
+    if let Some(me) = &h.model_exchange {
+        model_exchange_element(&mut w, info, me);
+    }
     let mut cs = BytesStart::new("CoSimulation").with_attributes([("modelIdentifier", info.model_identifier)]);
     cs.extend_attributes(h.co_simulation.iter().copied());
     ev(&mut w, Event::Empty(cs));

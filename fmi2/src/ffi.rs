@@ -117,7 +117,8 @@ pub unsafe fn instantiate<M: Model>(
         let c = CLogger(callbacks);
         let sink = Sink::C(Box::new(move |m: &CMessage| c.log(m)));
         let mut logger = Logger::new(sink, shown, M::info().extra_log_categories, logging_on != 0);
-        if fmu_type != sys::fmi2Type_fmi2CoSimulation {
+        let me = fmu_type == sys::fmi2Type_fmi2ModelExchange && M::model_exchange().is_some();
+        if fmu_type != sys::fmi2Type_fmi2CoSimulation && !me {
             logger.log(
                 Level::Error,
                 Category::ERROR,
@@ -131,7 +132,12 @@ pub unsafe fn instantiate<M: Model>(
         let guid = guid.map(|g| g.to_str().unwrap_or("(not UTF-8)"));
         let res = res.and_then(|r| r.to_str().ok());
         match Instance::<M>::instantiate_with(logger, &name, guid, res) {
-            Ok(inst) => into_handle(inst, INSTANCE_TAG),
+            Ok(mut inst) => {
+                if me {
+                    inst.core.set_interface(fmi_core::Interface::ModelExchange);
+                }
+                into_handle(inst, INSTANCE_TAG)
+            }
             Err(_) => std::ptr::null_mut(),
         }
     }));
@@ -573,6 +579,189 @@ pub unsafe fn get_string_status<M: Model>(
 ) -> sys::fmi2Status {
     // SAFETY: see set_debug_logging.
     unsafe { with::<M>(c, |inst| reply(inst.get_string_status(kind as i32), |_| {})) }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Model Exchange
+
+fmi_core::forwards! {
+    sys::fmi2Component => sys::fmi2Status;
+    /// fmi2EnterEventMode.
+    fn enter_event_mode() = enter_event_mode();
+    /// fmi2EnterContinuousTimeMode.
+    fn enter_continuous_time_mode() = enter_continuous_time_mode();
+    /// fmi2SetTime.
+    fn set_time(t: sys::fmi2Real) = set_time(t);
+}
+
+/// # Safety
+/// See [`with`]; `info` is NULL or writable.
+pub unsafe fn new_discrete_states<M: Model>(c: sys::fmi2Component, info: *mut sys::fmi2EventInfo) -> sys::fmi2Status {
+    // SAFETY: see set_debug_logging.
+    unsafe {
+        with::<M>(c, |inst| {
+            if info.is_null() {
+                let name = "fmi2NewDiscreteStates";
+                return status(
+                    inst.core.guarded(Func::NewDiscreteStates, name, |_| Err("fmi2EventInfo is NULL".into())),
+                );
+            }
+            match inst.new_discrete_states() {
+                Ok(u) => {
+                    let b = |x: bool| x as sys::fmi2Boolean;
+                    *info = sys::fmi2EventInfo {
+                        newDiscreteStatesNeeded: b(u.discrete_states_need_update),
+                        terminateSimulation: b(u.terminate_simulation),
+                        nominalsOfContinuousStatesChanged: b(u.nominals_changed),
+                        valuesOfContinuousStatesChanged: b(u.states_changed),
+                        nextEventTimeDefined: b(u.next_event_time.is_some()),
+                        nextEventTime: u.next_event_time.unwrap_or(0.0),
+                    };
+                    sys::fmi2Status_fmi2OK
+                }
+                Err(_) => ERROR,
+            }
+        })
+    }
+}
+
+/// # Safety
+/// See [`with`]; the two flags are NULL or writable.
+pub unsafe fn completed_integrator_step<M: Model>(
+    c: sys::fmi2Component,
+    _no_set_fmu_state_prior: sys::fmi2Boolean,
+    enter_event_mode: *mut sys::fmi2Boolean,
+    terminate: *mut sys::fmi2Boolean,
+) -> sys::fmi2Status {
+    // SAFETY: see set_debug_logging; each flag is written only if non-NULL.
+    unsafe {
+        with::<M>(c, |inst| {
+            if enter_event_mode.is_null() || terminate.is_null() {
+                let name = "fmi2CompletedIntegratorStep";
+                let why = "enterEventMode or terminateSimulation is NULL";
+                return status(inst.core.guarded(Func::CompletedIntegratorStep, name, |_| Err(why.into())));
+            }
+            match inst.completed_integrator_step() {
+                Ok(e) => {
+                    *enter_event_mode = e.enter_event_mode as sys::fmi2Boolean;
+                    *terminate = e.terminate_simulation as sys::fmi2Boolean;
+                    sys::fmi2Status_fmi2OK
+                }
+                Err(_) => ERROR,
+            }
+        })
+    }
+}
+
+macro_rules! real_vector {
+    ($fn_name:ident, $cname:literal, $func:ident, $what:literal, $ptr:ty, $slice:ident, |$inst:ident, $x:ident| $body:expr) => {
+        /// # Safety
+        /// See [`with`]; the vector points to `n` elements.
+        pub unsafe fn $fn_name<M: Model>(c: sys::fmi2Component, p: $ptr, n: usize) -> sys::fmi2Status {
+            // SAFETY: see set_debug_logging.
+            unsafe {
+                with::<M>(c, |$inst| {
+                    status($inst.core.guarded(Func::$func, $cname, |$inst| {
+                        let $x = $slice(p, n, $what)?;
+                        $body
+                    }))
+                })
+            }
+        }
+    };
+}
+
+real_vector!(
+    set_continuous_states,
+    "fmi2SetContinuousStates",
+    SetContinuousStates,
+    "x",
+    *const sys::fmi2Real,
+    slice,
+    |c, x| c.set_continuous_states(x)
+);
+real_vector!(
+    get_derivatives,
+    "fmi2GetDerivatives",
+    GetContinuous,
+    "derivatives",
+    *mut sys::fmi2Real,
+    slice_mut,
+    |c, x| c.get_derivatives(x)
+);
+real_vector!(
+    get_event_indicators,
+    "fmi2GetEventIndicators",
+    GetContinuous,
+    "eventIndicators",
+    *mut sys::fmi2Real,
+    slice_mut,
+    |c, x| c.get_event_indicators(x)
+);
+real_vector!(
+    get_continuous_states,
+    "fmi2GetContinuousStates",
+    GetContinuous,
+    "x",
+    *mut sys::fmi2Real,
+    slice_mut,
+    |c, x| c.get_continuous_states(x)
+);
+real_vector!(
+    get_nominals_of_continuous_states,
+    "fmi2GetNominalsOfContinuousStates",
+    GetNominalsOfContinuousStates,
+    "x_nominal",
+    *mut sys::fmi2Real,
+    slice_mut,
+    |c, x| c.get_nominals(x)
+);
+
+/// Exports the ten Model Exchange functions of FMI 2.0 for model type `$m` (beside
+/// [`export_fmu!`]'s 34; the model implements `Model::model_exchange` and `Model::continuous`).
+#[macro_export]
+macro_rules! export_fmu_me {
+    ($m:ty) => {
+        const _: () = {
+            use $crate::ffi as i;
+            use $crate::sys::*;
+            $crate::__core::entry_points! {
+                fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status = i::enter_event_mode::<$m>(c);
+                fn fmi2NewDiscreteStates(c: fmi2Component, e: *mut fmi2EventInfo) -> fmi2Status
+                    = i::new_discrete_states::<$m>(c, e);
+                fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status
+                    = i::enter_continuous_time_mode::<$m>(c);
+                fn fmi2CompletedIntegratorStep(
+                    c: fmi2Component,
+                    np: fmi2Boolean,
+                    ev: *mut fmi2Boolean,
+                    term: *mut fmi2Boolean,
+                ) -> fmi2Status
+                    = i::completed_integrator_step::<$m>(c, np, ev, term);
+                fn fmi2SetTime(c: fmi2Component, t: fmi2Real) -> fmi2Status = i::set_time::<$m>(c, t);
+                fn fmi2SetContinuousStates(c: fmi2Component, x: *const fmi2Real, n: usize) -> fmi2Status
+                    = i::set_continuous_states::<$m>(c, x, n);
+                fn fmi2GetDerivatives(c: fmi2Component, dx: *mut fmi2Real, n: usize) -> fmi2Status
+                    = i::get_derivatives::<$m>(c, dx, n);
+                fn fmi2GetEventIndicators(c: fmi2Component, z: *mut fmi2Real, n: usize) -> fmi2Status
+                    = i::get_event_indicators::<$m>(c, z, n);
+                fn fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2Real, n: usize) -> fmi2Status
+                    = i::get_continuous_states::<$m>(c, x, n);
+                fn fmi2GetNominalsOfContinuousStates(c: fmi2Component, x: *mut fmi2Real, n: usize) -> fmi2Status
+                    = i::get_nominals_of_continuous_states::<$m>(c, x, n);
+            }
+            const _: fmi2EnterEventModeTYPE = Some(fmi2EnterEventMode);
+            const _: fmi2NewDiscreteStatesTYPE = Some(fmi2NewDiscreteStates);
+            const _: fmi2EnterContinuousTimeModeTYPE = Some(fmi2EnterContinuousTimeMode);
+            const _: fmi2CompletedIntegratorStepTYPE = Some(fmi2CompletedIntegratorStep);
+            const _: fmi2SetTimeTYPE = Some(fmi2SetTime);
+            const _: fmi2SetContinuousStatesTYPE = Some(fmi2SetContinuousStates);
+            const _: fmi2GetDerivativesTYPE = Some(fmi2GetDerivatives);
+            const _: fmi2GetEventIndicatorsTYPE = Some(fmi2GetEventIndicators);
+            const _: fmi2GetContinuousStatesTYPE = Some(fmi2GetContinuousStates);
+            const _: fmi2GetNominalsOfContinuousStatesTYPE = Some(fmi2GetNominalsOfContinuousStates);
+        };
+    };
 }
 
 /// Exports the 34 fmi2 functions of a co-simulation FMU for model type `$m`, unprefixed.

@@ -389,6 +389,62 @@ impl<M: Model> Instance<M> {
     }
 }
 
+// ---------------------------------------------------------------------------------------------
+// Model Exchange (the core's bodies, fmi_core::me, under the FMI 2.0 table)
+
+/// fmi2EventInfo, as the safe API returns it.
+pub type EventInfo = fmi_core::EventUpdate;
+
+impl<M: Model> Instance<M> {
+    /// fmi2Instantiate for Model Exchange with a Rust logger (see [`Instance::instantiate`]).
+    pub fn instantiate_model_exchange(
+        instance_name: &str,
+        guid: &str,
+        resource_location: Option<&str>,
+        logging_on: bool,
+        logger: impl FnMut(&LogMessage) + Send + 'static,
+    ) -> Result<Self, Error> {
+        let mut inst = Self::instantiate(instance_name, guid, resource_location, logging_on, logger)?;
+        inst.core.set_interface(fmi_core::Interface::ModelExchange);
+        Ok(inst)
+    }
+
+    pub fn enter_event_mode(&mut self) -> Result<(), Error> {
+        self.core.guarded(Func::EnterEventMode, "fmi2EnterEventMode", |c| c.enter_event_mode())
+    }
+    pub fn new_discrete_states(&mut self) -> Result<EventInfo, Error> {
+        self.core.guarded(Func::NewDiscreteStates, "fmi2NewDiscreteStates", |c| c.update_discrete_states())
+    }
+    pub fn enter_continuous_time_mode(&mut self) -> Result<(), Error> {
+        self.core
+            .guarded(Func::EnterContinuousTimeMode, "fmi2EnterContinuousTimeMode", |c| c.enter_continuous_time_mode())
+    }
+    /// fmi2CompletedIntegratorStep: (enterEventMode, terminateSimulation).
+    pub fn completed_integrator_step(&mut self) -> Result<fmi_core::StepEnd, Error> {
+        self.core
+            .guarded(Func::CompletedIntegratorStep, "fmi2CompletedIntegratorStep", |c| c.completed_integrator_step())
+    }
+    pub fn set_time(&mut self, t: f64) -> Result<(), Error> {
+        self.core.guarded(Func::SetTime, "fmi2SetTime", |c| c.set_time(t))
+    }
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), Error> {
+        self.core.guarded(Func::SetContinuousStates, "fmi2SetContinuousStates", |c| c.set_continuous_states(x))
+    }
+    pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Result<(), Error> {
+        self.core.guarded(Func::GetContinuous, "fmi2GetDerivatives", |c| c.get_derivatives(dx))
+    }
+    pub fn get_event_indicators(&mut self, z: &mut [f64]) -> Result<(), Error> {
+        self.core.guarded(Func::GetContinuous, "fmi2GetEventIndicators", |c| c.get_event_indicators(z))
+    }
+    pub fn get_continuous_states(&mut self, x: &mut [f64]) -> Result<(), Error> {
+        self.core.guarded(Func::GetContinuous, "fmi2GetContinuousStates", |c| c.get_continuous_states(x))
+    }
+    pub fn get_nominals_of_continuous_states(&mut self, x: &mut [f64]) -> Result<(), Error> {
+        self.core
+            .guarded(Func::GetNominalsOfContinuousStates, "fmi2GetNominalsOfContinuousStates", |c| c.get_nominals(x))
+    }
+}
+
 fn not_provided<M: Model, T>(c: &mut Core<M>, args: std::fmt::Arguments) -> Body<Reply<T>> {
     c.log(Level::Warning, Category::WARNING, args);
     Ok(Reply::Discard)

@@ -1,6 +1,9 @@
-//! The FMI 2.0 co-simulation call-sequence state machine (spec section 4.2.4, Table of
-//! "Co-Simulation: allowed function calls"), kept as data: one mask of allowed states per
-//! function, checked by one guard at the top of every entry point.
+//! The FMI 2.0 call-sequence state machines, kept as data: one mask of allowed states per
+//! function, checked by one guard at the top of every entry point. Co-Simulation (spec section
+//! 4.2.4, "Co-Simulation: allowed function calls") and Model Exchange (section 3.2.3) in one
+//! table: they share instantiated, initializationMode, terminated and error, where their cells
+//! agree, and the other states belong to one interface only (stepComplete .. to Co-Simulation,
+//! eventMode and continuousTimeMode to Model Exchange), so one table holds both.
 
 fmi_core::dialect! {
     Fmi2: Func,
@@ -11,12 +14,15 @@ fmi_core::dialect! {
         COMPLETE StepComplete = "stepComplete", PROGRESS StepInProgress = "stepInProgress",
         FAILED StepFailed = "stepFailed", CANCELED StepCanceled = "stepCanceled",
         TERMINATED Terminated = "terminated", ERROR Error = "error", FATAL Fatal = "fatal",
+        EVENT EventMode = "eventMode", CT ContinuousTimeMode = "continuousTimeMode",
     }
-    entered [Instantiated, InitializationMode, StepComplete, Terminated, Error, Fatal],
+    entered [Instantiated, InitializationMode, StepComplete, Terminated, Error, Fatal, EventMode, ContinuousTimeMode],
     "fmi2", "fmi2Instantiate", "FMUstate", ["Real", "Integer", "Boolean", "String"]
 }
 
-const ALL_BUT_FATAL: u16 = INST | INIT | COMPLETE | PROGRESS | FAILED | CANCELED | TERMINATED | ERROR;
+/// Model Exchange's two modes.
+const ME: u16 = EVENT | CT;
+const ALL_BUT_FATAL: u16 = INST | INIT | COMPLETE | PROGRESS | FAILED | CANCELED | TERMINATED | ERROR | ME;
 
 /// Every fmi2 function that takes a component.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -42,6 +48,16 @@ pub enum Func {
     DoStep,
     CancelStep,
     GetStatus,
+    // Model Exchange
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    /// GetEventIndicators, GetContinuousStates, GetDerivatives (the same cells).
+    GetContinuous,
+    GetNominalsOfContinuousStates,
 }
 
 /// The states in which `f` may be called. "Debug only" cells of the spec (getters in
@@ -49,25 +65,32 @@ pub enum Func {
 pub const fn allowed(f: Func) -> u16 {
     match f {
         Func::SetDebugLogging => ALL_BUT_FATAL,
-        Func::FreeInstance => INST | INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR,
+        Func::FreeInstance => INST | INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR | ME,
         Func::SetupExperiment | Func::EnterInitializationMode => INST,
         Func::ExitInitializationMode => INIT,
-        Func::Terminate => COMPLETE | FAILED,
-        Func::Reset => INST | INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR,
-        Func::GetVariable => INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR,
-        Func::SetVariable => INST | INIT | COMPLETE,
-        Func::GetFMUstate => INST | INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR,
+        Func::Terminate => COMPLETE | FAILED | ME,
+        Func::Reset => INST | INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR | ME,
+        Func::GetVariable => INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR | ME,
+        // In continuousTimeMode only inputs (the setters' check).
+        Func::SetVariable => INST | INIT | COMPLETE | ME,
+        Func::GetFMUstate => INST | INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR | ME,
         Func::SetFMUstate
         | Func::FreeFMUstate
         | Func::SerializedFMUstateSize
         | Func::SerializeFMUstate
-        | Func::DeSerializeFMUstate => INST | INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR,
-        Func::GetDirectionalDerivative => INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR,
+        | Func::DeSerializeFMUstate => INST | INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR | ME,
+        Func::GetDirectionalDerivative => INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR | ME,
         Func::SetRealInputDerivatives => INST | INIT | COMPLETE,
         Func::GetRealOutputDerivatives => COMPLETE | FAILED | CANCELED | TERMINATED | ERROR,
         Func::DoStep => COMPLETE,
         Func::CancelStep => PROGRESS,
         Func::GetStatus => COMPLETE | PROGRESS | FAILED | TERMINATED,
+        Func::EnterEventMode => ME,
+        Func::NewDiscreteStates | Func::EnterContinuousTimeMode => EVENT,
+        Func::CompletedIntegratorStep | Func::SetContinuousStates => CT,
+        Func::SetTime => ME,
+        Func::GetContinuous => INIT | ME | TERMINATED | ERROR,
+        Func::GetNominalsOfContinuousStates => INST | ME | TERMINATED | ERROR,
     }
 }
 
@@ -85,5 +108,22 @@ mod tests {
         assert!(is_allowed(Func::Reset, State::Error));
         assert!(!is_allowed(Func::Terminate, State::Error));
         assert!(!is_allowed(Func::FreeInstance, State::StepInProgress));
+    }
+
+    #[test]
+    fn the_model_exchange_cells() {
+        assert!(is_allowed(Func::NewDiscreteStates, State::EventMode));
+        assert!(!is_allowed(Func::NewDiscreteStates, State::ContinuousTimeMode));
+        assert!(is_allowed(Func::SetContinuousStates, State::ContinuousTimeMode));
+        assert!(!is_allowed(Func::SetContinuousStates, State::EventMode));
+        assert!(!is_allowed(Func::SetTime, State::InitializationMode));
+        assert!(is_allowed(Func::GetContinuous, State::InitializationMode));
+        assert!(!is_allowed(Func::GetContinuous, State::Instantiated));
+        assert!(is_allowed(Func::GetNominalsOfContinuousStates, State::Instantiated));
+        assert!(!is_allowed(Func::DoStep, State::EventMode) && !is_allowed(Func::DoStep, State::ContinuousTimeMode));
+        assert!(is_allowed(Func::Terminate, State::ContinuousTimeMode));
+        for f in [Func::EnterEventMode, Func::CompletedIntegratorStep, Func::SetTime, Func::GetContinuous] {
+            assert!(!is_allowed(f, State::StepComplete) && !is_allowed(f, State::Fatal), "{f:?}");
+        }
     }
 }

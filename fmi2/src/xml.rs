@@ -6,11 +6,26 @@ pub use fmi_core::xml::{
     causality, check_table, documentation_html_for, g, initial, log_categories, type_attributes, unit_definitions,
     variability,
 };
+use fmi_core::xml::{checked_model_exchange, ModelExchangeHeader};
 use fmi_core::xml::{
     declared_dependencies, dependency_text, ev, model_description_skeleton, variable_attributes, BytesEnd, BytesStart,
     BytesText, Event, Header, XmlWriter,
 };
-use fmi_core::{Model, Start, Variable};
+use fmi_core::{DependencyKind, MeInfo, Model, Start, Variable};
+
+/// An output's dependencies as ModelStructure lists them: with Model Exchange, an output that
+/// declares none depends on the continuous states (the knowns the model computes it from, in
+/// both interfaces), else as declared (fmi_core::xml::declared_dependencies).
+pub fn me_output_dependencies(
+    v: &Variable,
+    output: bool,
+    me: Option<&MeInfo>,
+) -> (Option<&'static [u32]>, Option<&'static [DependencyKind]>) {
+    match me {
+        Some(m) if output && v.dependencies.is_none() => (Some(m.state_vrs()), None),
+        _ => declared_dependencies(v, output),
+    }
+}
 
 /// The CoSimulation capability flags of every FMU of this runtime.
 const CO_SIMULATION: [(&str, &str); 10] = [
@@ -31,16 +46,36 @@ pub fn model_description<M: Model>() -> String {
     check_table::<M>().expect("the variable table breaks an FMI 2.0 rule");
     let vars = M::variables();
     let guid = crate::guid_of::<M>();
+    let me = checked_model_exchange::<M>();
     let header = Header {
         fmi_version: "2.0",
         identity: ("guid", &guid),
         generation_tool: "quadftc fmi2-cs",
         co_simulation: &CO_SIMULATION,
+        model_exchange: me.map(model_exchange_header),
     };
-    model_description_skeleton::<M>(&header, vars, |w| scalar_variables(w, vars), |w| model_structure(w, vars))
+    model_description_skeleton::<M>(&header, vars, |w| scalar_variables(w, vars, me), |w| model_structure(w, vars, me))
 }
 
-fn scalar_variables(w: &mut XmlWriter, vars: &[Variable]) {
+/// The ModelExchange capability flags and the root's numberOfEventIndicators.
+fn model_exchange_header(me: &MeInfo) -> ModelExchangeHeader<'static> {
+    let f = |k: &'static str, v: &str| (k, v.to_string());
+    ModelExchangeHeader {
+        flags: vec![
+            f("needsExecutionTool", "false"),
+            f("completedIntegratorStepNotNeeded", if me.needs_completed_integrator_step { "false" } else { "true" }),
+            f("canBeInstantiatedOnlyOncePerProcess", "false"),
+            f("canNotUseMemoryManagementFunctions", "true"),
+            f("canGetAndSetFMUstate", "true"),
+            f("canSerializeFMUstate", "true"),
+            f("providesDirectionalDerivative", "false"),
+        ],
+        root: vec![("numberOfEventIndicators", me.n_event_indicators().to_string())],
+    }
+}
+
+fn scalar_variables(w: &mut XmlWriter, vars: &[Variable], me: Option<&MeInfo>) {
+    let index = |vr: u32| vars.iter().position(|v| v.vr == vr).expect("checked") + 1;
     for (i, v) in vars.iter().enumerate() {
         ev(w, Event::Comment(BytesText::from_escaped(format!(" index {} ", i + 1))));
         let mut sv = BytesStart::new("ScalarVariable");
@@ -48,6 +83,10 @@ fn scalar_variables(w: &mut XmlWriter, vars: &[Variable]) {
         ev(w, Event::Start(sv));
         let mut t = BytesStart::new(v.ty.name());
         type_attributes(&mut t, v);
+        // A derivative names its state (Model Exchange).
+        if let Some(x) = me.and_then(|m| m.state_of(v.vr)) {
+            t.push_attribute(("derivative", index(x).to_string().as_str()));
+        }
         if let Some(Start::String(x)) = v.start {
             t.push_attribute(("start", x));
         }
@@ -56,24 +95,38 @@ fn scalar_variables(w: &mut XmlWriter, vars: &[Variable]) {
     }
 }
 
-/// ModelStructure: every output, then the InitialUnknowns (outputs with initial approx or
-/// calculated, and calculated parameters), in index order (no Derivatives: CS only).
-fn model_structure(w: &mut XmlWriter, vars: &[Variable]) {
+/// ModelStructure: every output, the Derivatives (Model Exchange), then the InitialUnknowns
+/// (outputs with initial approx or calculated, calculated parameters, and with Model Exchange
+/// the states and derivatives), in index order.
+fn model_structure(w: &mut XmlWriter, vars: &[Variable], me: Option<&MeInfo>) {
     let index = |vr: u32| vars.iter().position(|v| v.vr == vr).expect("checked by check_table") + 1;
-    for (list, outputs) in [("Outputs", true), ("InitialUnknowns", false)] {
+    let derivative = |v: &Variable| me.is_some_and(|m| m.state_of(v.vr).is_some());
+    let initial = |v: &Variable| v.is_initial_unknown() || me.is_some_and(|m| m.is_state_or_derivative(v.vr));
+    for (list, kind) in [("Outputs", 0), ("Derivatives", 1), ("InitialUnknowns", 2)] {
         let members: Vec<(usize, &Variable)> = vars
             .iter()
             .enumerate()
-            .filter(|(_, v)| if outputs { v.is_output() } else { v.is_initial_unknown() })
+            .filter(|(_, v)| match kind {
+                0 => v.is_output(),
+                1 => derivative(v),
+                _ => initial(v),
+            })
             .collect();
         if members.is_empty() {
             continue;
         }
+        let outputs = kind == 0;
         ev(w, Event::Start(BytesStart::new(list)));
         for (i, v) in members {
             let mut u = BytesStart::new("Unknown");
             u.push_attribute(("index", (i + 1).to_string().as_str()));
-            if let (Some(deps), kinds) = declared_dependencies(v, outputs) {
+            // Derivatives and the states among the initial unknowns: no declared dependencies
+            // (they may depend on every known).
+            if kind == 1 || (kind == 2 && !v.is_initial_unknown()) {
+                ev(w, Event::Empty(u));
+                continue;
+            }
+            if let (Some(deps), kinds) = me_output_dependencies(v, outputs, me) {
                 let (idx, kinds) = dependency_text(deps, kinds, index);
                 u.push_attribute(("dependencies", idx.as_str()));
                 if let Some(k) = kinds {

@@ -123,6 +123,47 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
     r.unwrap_or(std::ptr::null_mut())
 }
 
+/// fmi3InstantiateModelExchange: NULL (with a log line when there is a logger) for bad
+/// arguments, or when the model has no Model Exchange interface.
+///
+/// # Safety
+/// C arguments as in fmi3InstantiateModelExchange: strings NULL or NUL-terminated.
+pub unsafe fn instantiate_model_exchange<M: Model>(
+    instance_name: sys::fmi3String,
+    token: sys::fmi3String,
+    resource_path: sys::fmi3String,
+    _visible: sys::fmi3Boolean,
+    logging_on: sys::fmi3Boolean,
+    env: sys::fmi3InstanceEnvironment,
+    log_message: sys::fmi3LogMessageCallback,
+) -> sys::fmi3Instance {
+    if M::model_exchange().is_none() {
+        // SAFETY: the caller's contract.
+        return unsafe { instantiate_other::<M>("ModelExchange", env, log_message) };
+    }
+    let r = catch_unwind(AssertUnwindSafe(|| {
+        let sink = match log_message {
+            Some(cb) => {
+                let l = CLog { cb, env };
+                Sink::C(Box::new(move |m: &CMessage| l.log(m.level, m.category, m.message)))
+            }
+            None => Sink::None,
+        };
+        // SAFETY: the strings are NULL or NUL-terminated and valid during the call.
+        let (name, token, res) = unsafe { (cstr(instance_name), cstr(token), cstr(resource_path)) };
+        let name = name.map(|n| n.to_string_lossy()).unwrap_or_default();
+        let token = token.map(|t| t.to_str().unwrap_or("(not UTF-8)")).unwrap_or("NULL");
+        let res = res.and_then(|r| r.to_str().ok());
+        let shown = std::ffi::CString::new(if name.is_empty() { "?" } else { &name }).unwrap_or_default();
+        let logger = Logger::new(sink, shown, M::info().extra_log_categories, logging_on);
+        match Instance::<M>::instantiate_model_exchange_with(logger, &name, token, res) {
+            Ok(inst) => into_handle(inst, INSTANCE_TAG),
+            Err(_) => std::ptr::null_mut(),
+        }
+    }));
+    r.unwrap_or(std::ptr::null_mut())
+}
+
 /// fmi3InstantiateModelExchange / ScheduledExecution: this is a Co-Simulation FMU only.
 ///
 /// # Safety
@@ -514,6 +555,166 @@ pub unsafe fn do_step<M: Model>(
                     *last_successful_time = inst.time();
                     ERROR
                 }
+            }
+        })
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Model Exchange
+
+fmi_core::forwards! {
+    sys::fmi3Instance => sys::fmi3Status;
+    /// fmi3EnterEventMode.
+    fn enter_event_mode() = enter_event_mode();
+    /// fmi3EnterContinuousTimeMode.
+    fn enter_continuous_time_mode() = enter_continuous_time_mode();
+    /// fmi3SetTime.
+    fn set_time(t: sys::fmi3Float64) = set_time(t);
+}
+
+/// # Safety
+/// See [`with`]; the six outputs are NULL or writable.
+pub unsafe fn update_discrete_states<M: Model>(
+    c: sys::fmi3Instance,
+    need_update: *mut sys::fmi3Boolean,
+    terminate: *mut sys::fmi3Boolean,
+    nominals_changed: *mut sys::fmi3Boolean,
+    values_changed: *mut sys::fmi3Boolean,
+    next_defined: *mut sys::fmi3Boolean,
+    next_time: *mut sys::fmi3Float64,
+) -> sys::fmi3Status {
+    // SAFETY: see the note above; the outputs are written only when non-NULL (checked first).
+    unsafe {
+        with::<M>(c, |inst| {
+            let flags = [need_update, terminate, nominals_changed, values_changed, next_defined];
+            if flags.iter().any(|p| p.is_null()) || next_time.is_null() {
+                let why = "an output argument of fmi3UpdateDiscreteStates is NULL";
+                return status(inst.refuse(Func::UpdateDiscreteStates, "fmi3UpdateDiscreteStates", why.into()));
+            }
+            match inst.update_discrete_states() {
+                Ok(u) => {
+                    *need_update = u.discrete_states_need_update;
+                    *terminate = u.terminate_simulation;
+                    *nominals_changed = u.nominals_changed;
+                    *values_changed = u.states_changed;
+                    *next_defined = u.next_event_time.is_some();
+                    *next_time = u.next_event_time.unwrap_or(0.0);
+                    OK
+                }
+                Err(_) => ERROR,
+            }
+        })
+    }
+}
+
+/// # Safety
+/// See [`with`]; the two flags are NULL or writable.
+pub unsafe fn completed_integrator_step<M: Model>(
+    c: sys::fmi3Instance,
+    _no_prior: sys::fmi3Boolean,
+    enter_event_mode: *mut sys::fmi3Boolean,
+    terminate: *mut sys::fmi3Boolean,
+) -> sys::fmi3Status {
+    // SAFETY: see the note above.
+    unsafe {
+        with::<M>(c, |inst| {
+            if enter_event_mode.is_null() || terminate.is_null() {
+                let why = "enterEventMode or terminateSimulation is NULL";
+                return status(inst.refuse(Func::CompletedIntegratorStep, "fmi3CompletedIntegratorStep", why.into()));
+            }
+            match inst.completed_integrator_step() {
+                Ok(e) => {
+                    *enter_event_mode = e.enter_event_mode;
+                    *terminate = e.terminate_simulation;
+                    OK
+                }
+                Err(_) => ERROR,
+            }
+        })
+    }
+}
+
+macro_rules! real_vector {
+    ($fn_name:ident, $cname:literal, $func:ident, $what:literal, $ptr:ty, $slice:ident, |$inst:ident, $x:ident| $body:expr) => {
+        /// # Safety
+        /// See [`with`]; the vector points to `n` elements.
+        pub unsafe fn $fn_name<M: Model>(c: sys::fmi3Instance, p: $ptr, n: usize) -> sys::fmi3Status {
+            // SAFETY: see the note above.
+            unsafe {
+                with::<M>(c, |$inst| match $slice(p, n, $what) {
+                    Ok($x) => status($body),
+                    Err(e) => status($inst.refuse(Func::$func, $cname, e)),
+                })
+            }
+        }
+    };
+}
+
+real_vector!(
+    set_continuous_states,
+    "fmi3SetContinuousStates",
+    SetContinuousStates,
+    "continuousStates",
+    *const sys::fmi3Float64,
+    slice,
+    |inst, x| inst.set_continuous_states(x)
+);
+real_vector!(
+    get_continuous_state_derivatives,
+    "fmi3GetContinuousStateDerivatives",
+    GetContinuous,
+    "derivatives",
+    *mut sys::fmi3Float64,
+    slice_mut,
+    |inst, x| inst.get_continuous_state_derivatives(x)
+);
+real_vector!(
+    get_event_indicators,
+    "fmi3GetEventIndicators",
+    GetContinuous,
+    "eventIndicators",
+    *mut sys::fmi3Float64,
+    slice_mut,
+    |inst, x| inst.get_event_indicators(x)
+);
+real_vector!(
+    get_continuous_states,
+    "fmi3GetContinuousStates",
+    GetContinuous,
+    "continuousStates",
+    *mut sys::fmi3Float64,
+    slice_mut,
+    |inst, x| inst.get_continuous_states(x)
+);
+real_vector!(
+    get_nominals_of_continuous_states,
+    "fmi3GetNominalsOfContinuousStates",
+    GetContinuous,
+    "nominals",
+    *mut sys::fmi3Float64,
+    slice_mut,
+    |inst, x| inst.get_nominals_of_continuous_states(x)
+);
+
+/// fmi3GetNumberOfContinuousStates (`states`) or fmi3GetNumberOfEventIndicators.
+///
+/// # Safety
+/// See [`with`]; `n` is NULL or writable.
+pub unsafe fn get_number_of<M: Model>(c: sys::fmi3Instance, states: bool, n: *mut usize) -> sys::fmi3Status {
+    // SAFETY: see the note above.
+    unsafe {
+        with::<M>(c, |inst| {
+            if n.is_null() {
+                let name = if states { "fmi3GetNumberOfContinuousStates" } else { "fmi3GetNumberOfEventIndicators" };
+                return status(inst.refuse(Func::GetNumbers, name, "the output pointer is NULL".into()));
+            }
+            match inst.get_number_of(states) {
+                Ok(k) => {
+                    *n = k;
+                    OK
+                }
+                Err(_) => ERROR,
             }
         })
     }

@@ -141,7 +141,48 @@ impl<M: Model> Instance<M> {
 
     /// The checks of fmi3InstantiateCoSimulation after the C arguments were converted.
     pub(crate) fn instantiate_with(
+        logger: Logger,
+        instance_name: &str,
+        token_given: &str,
+        resource_path: Option<&str>,
+        event_mode_used: bool,
+        required_intermediate_variables: &[u32],
+    ) -> Result<Self, Error> {
+        let (i, t, r) = (instance_name, token_given, resource_path);
+        let req = required_intermediate_variables;
+        Self::instantiate_for(logger, "fmi3InstantiateCoSimulation", i, t, r, event_mode_used, req)
+    }
+
+    /// The checks of fmi3InstantiateModelExchange after the C arguments were converted.
+    pub(crate) fn instantiate_model_exchange_with(
+        logger: Logger,
+        instance_name: &str,
+        token_given: &str,
+        resource_path: Option<&str>,
+    ) -> Result<Self, Error> {
+        let name = "fmi3InstantiateModelExchange";
+        let mut inst = Self::instantiate_for(logger, name, instance_name, token_given, resource_path, false, &[])?;
+        inst.core.set_interface(fmi_core::Interface::ModelExchange);
+        Ok(inst)
+    }
+
+    /// fmi3InstantiateModelExchange with a Rust sink for the messages.
+    pub fn instantiate_model_exchange(
+        instance_name: &str,
+        token_given: &str,
+        resource_path: Option<&str>,
+        logging_on: bool,
+        sink: Sink,
+    ) -> Result<Self, Error> {
+        let name = if instance_name.is_empty() { "?" } else { instance_name };
+        let extra = M::info().extra_log_categories;
+        let logger = Logger::with_closure(name, extra, logging_on, move |m: &LogMessage| sink(m));
+        Self::instantiate_model_exchange_with(logger, instance_name, token_given, resource_path)
+    }
+
+    fn instantiate_for(
         mut logger: Logger,
+        function: &'static str,
         instance_name: &str,
         token_given: &str,
         resource_path: Option<&str>,
@@ -149,8 +190,8 @@ impl<M: Model> Instance<M> {
         required_intermediate_variables: &[u32],
     ) -> Result<Self, Error> {
         let fail = |logger: &mut Logger, message: String| {
-            logger.log(Level::Error, Category::ERROR, format_args!("fmi3InstantiateCoSimulation: {message}"));
-            Error { function: "fmi3InstantiateCoSimulation", message }
+            logger.log(Level::Error, Category::ERROR, format_args!("{function}: {message}"));
+            Error { function, message }
         };
         if instance_name.trim().is_empty() {
             return Err(fail(&mut logger, "instanceName is NULL or empty".into()));
@@ -187,10 +228,7 @@ impl<M: Model> Instance<M> {
         core.log(
             Level::Ok,
             Category::EVENTS,
-            format_args!(
-                "fmi3InstantiateCoSimulation: instance \"{instance_name}\" of {} created",
-                M::info().model_identifier
-            ),
+            format_args!("{function}: instance \"{instance_name}\" of {} created", M::info().model_identifier),
         );
         Ok(Instance { core, strings: Vec::new() })
     }
@@ -450,4 +488,86 @@ pub fn variables_with_time<M: Model>() -> Vec<Variable> {
     t.start = None;
     v.push(t);
     v
+}
+
+// ---------------------------------------------------------------------------------------------
+// Model Exchange (the core's bodies, fmi_core::me, under the FMI 3.0 table)
+
+const NO_EVENTS: &str = "not supported: hasEventMode = false: the FMU has no Event Mode";
+
+/// A Model Exchange function's cell: a model without Model Exchange refuses them in every state
+/// with its reason (its table row is the other interfaces').
+fn me_func<M: Model>(f: Func) -> Func {
+    if M::model_exchange().is_some() {
+        f
+    } else {
+        Func::OtherInterface
+    }
+}
+
+impl<M: Model> Instance<M> {
+    fn me(&self) -> bool {
+        self.core.interface() == fmi_core::Interface::ModelExchange
+    }
+    /// fmi3EnterEventMode (Model Exchange; a Co-Simulation instance has no Event Mode).
+    pub fn enter_event_mode(&mut self) -> Result<(), Error> {
+        let me = self.me();
+        self.core.guarded(Func::EnterEventMode, "fmi3EnterEventMode", |c| {
+            if !me {
+                return Err(NO_EVENTS.into());
+            }
+            c.enter_event_mode()
+        })
+    }
+    /// fmi3UpdateDiscreteStates.
+    pub fn update_discrete_states(&mut self) -> Result<fmi_core::EventUpdate, Error> {
+        let me = self.me();
+        self.core.guarded(Func::UpdateDiscreteStates, "fmi3UpdateDiscreteStates", |c| {
+            if !me {
+                return Err(NO_EVENTS.into());
+            }
+            c.update_discrete_states()
+        })
+    }
+    pub fn enter_continuous_time_mode(&mut self) -> Result<(), Error> {
+        self.core.guarded(me_func::<M>(Func::EnterContinuousTimeMode), "fmi3EnterContinuousTimeMode", |c| {
+            c.enter_continuous_time_mode()
+        })
+    }
+    pub fn completed_integrator_step(&mut self) -> Result<fmi_core::StepEnd, Error> {
+        self.core.guarded(me_func::<M>(Func::CompletedIntegratorStep), "fmi3CompletedIntegratorStep", |c| {
+            c.completed_integrator_step()
+        })
+    }
+    pub fn set_time(&mut self, t: f64) -> Result<(), Error> {
+        self.core.guarded(me_func::<M>(Func::SetTime), "fmi3SetTime", |c| c.set_time(t))
+    }
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), Error> {
+        self.core
+            .guarded(me_func::<M>(Func::SetContinuousStates), "fmi3SetContinuousStates", |c| c.set_continuous_states(x))
+    }
+    pub fn get_continuous_state_derivatives(&mut self, dx: &mut [f64]) -> Result<(), Error> {
+        self.core
+            .guarded(me_func::<M>(Func::GetContinuous), "fmi3GetContinuousStateDerivatives", |c| c.get_derivatives(dx))
+    }
+    pub fn get_event_indicators(&mut self, z: &mut [f64]) -> Result<(), Error> {
+        self.core.guarded(me_func::<M>(Func::GetContinuous), "fmi3GetEventIndicators", |c| c.get_event_indicators(z))
+    }
+    pub fn get_continuous_states(&mut self, x: &mut [f64]) -> Result<(), Error> {
+        self.core.guarded(me_func::<M>(Func::GetContinuous), "fmi3GetContinuousStates", |c| c.get_continuous_states(x))
+    }
+    pub fn get_nominals_of_continuous_states(&mut self, x: &mut [f64]) -> Result<(), Error> {
+        self.core.guarded(me_func::<M>(Func::GetContinuous), "fmi3GetNominalsOfContinuousStates", |c| c.get_nominals(x))
+    }
+    /// fmi3GetNumberOfContinuousStates (`states`) or fmi3GetNumberOfEventIndicators.
+    pub fn get_number_of(&mut self, states: bool) -> Result<usize, Error> {
+        let name = if states { "fmi3GetNumberOfContinuousStates" } else { "fmi3GetNumberOfEventIndicators" };
+        let me = self.me();
+        self.core.guarded(me_func::<M>(Func::GetNumbers), name, |_| {
+            let info = M::model_exchange()
+                .filter(|_| me)
+                .ok_or_else(|| "this instance was made for Co-Simulation, not Model Exchange".to_string())?;
+            Ok(if states { info.n_states() } else { info.n_event_indicators() })
+        })
+    }
 }

@@ -111,15 +111,15 @@ macro_rules! export_fmu3 {
                         n_required, env, log, update,
                     );
                 fn fmi3InstantiateModelExchange(
-                    _name: fmi3String,
-                    _token: fmi3String,
-                    _res: fmi3String,
-                    _visible: fmi3Boolean,
-                    _logging_on: fmi3Boolean,
+                    name: fmi3String,
+                    token: fmi3String,
+                    res: fmi3String,
+                    visible: fmi3Boolean,
+                    logging_on: fmi3Boolean,
                     env: fmi3InstanceEnvironment,
                     log: fmi3LogMessageCallback,
                 ) -> fmi3Instance
-                    = i::instantiate_other::<$m>("ModelExchange", env, log);
+                    = i::instantiate_model_exchange::<$m>(name, token, res, visible, logging_on, env, log);
                 fn fmi3InstantiateScheduledExecution(
                     _name: fmi3String,
                     _token: fmi3String,
@@ -278,11 +278,7 @@ macro_rules! export_fmu3 {
             // Capabilities declared absent in modelDescription.xml.
             const NO_EVENTS: &str = "hasEventMode = false: the FMU has no Event Mode";
             const NO_CLOCKS: &str = "the FMU has no clocks";
-            $crate::__fmi3_unsupported!($m, fmi3EnterEventMode, EnterEventMode, NO_EVENTS, ());
             $crate::__fmi3_unsupported!($m, fmi3EnterStepMode, EnterStepMode, NO_EVENTS, ());
-    $crate::__fmi3_unsupported!($m, fmi3UpdateDiscreteStates, UpdateDiscreteStates, NO_EVENTS,
-                (a: *mut fmi3Boolean, b: *mut fmi3Boolean, d: *mut fmi3Boolean, e: *mut fmi3Boolean,
-                 f: *mut fmi3Boolean, g: *mut fmi3Float64));
             $crate::__fmi3_unsupported!(
                 $m,
                 fmi3EvaluateDiscreteStates,
@@ -343,25 +339,46 @@ macro_rules! export_fmu3 {
     $crate::__fmi3_unsupported!($m, fmi3GetOutputDerivatives, GetOutputDerivatives,
                 "maxOutputDerivativeOrder = 0",
                 (vr: *const fmi3ValueReference, n: usize, o: *const fmi3Int32, v: *mut fmi3Float64, nv: usize));
-            // Model Exchange and Scheduled Execution functions on a Co-Simulation instance.
-            const CS_ONLY: &str = "the FMU is a Co-Simulation FMU only";
-            $crate::__fmi3_unsupported!($m, fmi3EnterContinuousTimeMode, OtherInterface, CS_ONLY, ());
-    $crate::__fmi3_unsupported!($m, fmi3CompletedIntegratorStep, OtherInterface, CS_ONLY,
-                (np: fmi3Boolean, a: *mut fmi3Boolean, b: *mut fmi3Boolean));
-    $crate::__fmi3_unsupported!($m, fmi3SetTime, OtherInterface, CS_ONLY, (t: fmi3Float64));
-    $crate::__fmi3_unsupported!($m, fmi3SetContinuousStates, OtherInterface, CS_ONLY,
-                        (x: *const fmi3Float64, n: usize));
-    $crate::__fmi3_unsupported!($m, fmi3GetContinuousStateDerivatives, OtherInterface, CS_ONLY,
-                        (x: *mut fmi3Float64, n: usize));
-    $crate::__fmi3_unsupported!($m, fmi3GetEventIndicators, OtherInterface, CS_ONLY,
-                        (x: *mut fmi3Float64, n: usize));
-    $crate::__fmi3_unsupported!($m, fmi3GetContinuousStates, OtherInterface, CS_ONLY,
-                        (x: *mut fmi3Float64, n: usize));
-    $crate::__fmi3_unsupported!($m, fmi3GetNominalsOfContinuousStates, OtherInterface, CS_ONLY,
-                        (x: *mut fmi3Float64, n: usize));
-    $crate::__fmi3_unsupported!($m, fmi3GetNumberOfEventIndicators, OtherInterface, CS_ONLY, (n: *mut usize));
-    $crate::__fmi3_unsupported!($m, fmi3GetNumberOfContinuousStates, OtherInterface, CS_ONLY,
-                        (n: *mut usize));
+            // Model Exchange (a Co-Simulation instance, or a model without it, refuses them).
+            $crate::__core::entry_points! {
+                fn fmi3EnterEventMode(c: fmi3Instance) -> fmi3Status = i::enter_event_mode::<$m>(c);
+                fn fmi3UpdateDiscreteStates(
+                    c: fmi3Instance,
+                    a: *mut fmi3Boolean,
+                    b: *mut fmi3Boolean,
+                    d: *mut fmi3Boolean,
+                    e: *mut fmi3Boolean,
+                    f: *mut fmi3Boolean,
+                    g: *mut fmi3Float64,
+                ) -> fmi3Status
+                    = i::update_discrete_states::<$m>(c, a, b, d, e, f, g);
+                fn fmi3EnterContinuousTimeMode(c: fmi3Instance) -> fmi3Status
+                    = i::enter_continuous_time_mode::<$m>(c);
+                fn fmi3CompletedIntegratorStep(
+                    c: fmi3Instance,
+                    np: fmi3Boolean,
+                    a: *mut fmi3Boolean,
+                    b: *mut fmi3Boolean,
+                ) -> fmi3Status
+                    = i::completed_integrator_step::<$m>(c, np, a, b);
+                fn fmi3SetTime(c: fmi3Instance, t: fmi3Float64) -> fmi3Status = i::set_time::<$m>(c, t);
+                fn fmi3SetContinuousStates(c: fmi3Instance, x: *const fmi3Float64, n: usize) -> fmi3Status
+                    = i::set_continuous_states::<$m>(c, x, n);
+                fn fmi3GetContinuousStateDerivatives(c: fmi3Instance, x: *mut fmi3Float64, n: usize) -> fmi3Status
+                    = i::get_continuous_state_derivatives::<$m>(c, x, n);
+                fn fmi3GetEventIndicators(c: fmi3Instance, x: *mut fmi3Float64, n: usize) -> fmi3Status
+                    = i::get_event_indicators::<$m>(c, x, n);
+                fn fmi3GetContinuousStates(c: fmi3Instance, x: *mut fmi3Float64, n: usize) -> fmi3Status
+                    = i::get_continuous_states::<$m>(c, x, n);
+                fn fmi3GetNominalsOfContinuousStates(c: fmi3Instance, x: *mut fmi3Float64, n: usize) -> fmi3Status
+                    = i::get_nominals_of_continuous_states::<$m>(c, x, n);
+                fn fmi3GetNumberOfEventIndicators(c: fmi3Instance, n: *mut usize) -> fmi3Status
+                    = i::get_number_of::<$m>(c, false, n);
+                fn fmi3GetNumberOfContinuousStates(c: fmi3Instance, n: *mut usize) -> fmi3Status
+                    = i::get_number_of::<$m>(c, true, n);
+            }
+            // Scheduled Execution.
+            const CS_ONLY: &str = "the FMU has no Scheduled Execution interface";
     $crate::__fmi3_unsupported!($m, fmi3ActivateModelPartition, OtherInterface, CS_ONLY,
                         (clock: fmi3ValueReference, t: fmi3Float64));
 

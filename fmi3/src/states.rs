@@ -18,12 +18,13 @@ fmi_core::dialect! {
         STEP StepMode = "Step Mode", INTER IntermediateUpdateMode = "Intermediate Update Mode",
         RECONF ReconfigurationMode = "Reconfiguration Mode", DISCARDED StepDiscarded = "Step Discarded",
         TERMINATED Terminated = "Terminated", ERROR Error = "error", FATAL Fatal = "fatal",
+        CT ContinuousTimeMode = "Continuous-Time Mode",
     }
-    entered [Instantiated, InitializationMode, StepMode, Terminated, Error, Fatal],
+    entered [Instantiated, InitializationMode, StepMode, Terminated, Error, Fatal, EventMode, ContinuousTimeMode],
     "fmi3", "fmi3InstantiateCoSimulation", "FMUState", ["Float64", "Int32", "Boolean", "String"]
 }
 
-const ALL_BUT_FATAL: u16 = INST | CONF | INIT | EVENT | STEP | INTER | RECONF | DISCARDED | TERMINATED | ERROR;
+const ALL_BUT_FATAL: u16 = INST | CONF | INIT | EVENT | STEP | INTER | RECONF | DISCARDED | TERMINATED | ERROR | CT;
 
 /// Every fmi3 function that takes an instance (grouped where the standard allows them alike).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -58,8 +59,19 @@ pub enum Func {
     EnterStepMode,
     GetOutputDerivatives,
     DoStep,
-    /// A Model Exchange or Scheduled Execution function called on a Co-Simulation instance.
+    /// A Scheduled Execution function.
     OtherInterface,
+    // Model Exchange (section 3.2): Event Mode is shared with Co-Simulation's event mode,
+    // which these FMUs never enter there (hasEventMode = false).
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    /// GetContinuousStateDerivatives, GetEventIndicators, GetContinuousStates,
+    /// GetNominalsOfContinuousStates.
+    GetContinuous,
+    /// GetNumberOfEventIndicators, GetNumberOfContinuousStates.
+    GetNumbers,
 }
 
 /// The states in which `f` may be called.
@@ -70,20 +82,21 @@ pub const fn allowed(f: Func) -> u16 {
         Func::FreeInstance => ALL_BUT_FATAL | FATAL,
         Func::EnterInitializationMode => INST,
         Func::ExitInitializationMode => INIT,
-        Func::EnterEventMode => STEP,
-        Func::Terminate => EVENT | STEP | DISCARDED,
+        Func::EnterEventMode => STEP | CT,
+        Func::Terminate => EVENT | STEP | DISCARDED | CT,
         // The getters in the error state are the standard's "for diagnostics".
-        Func::GetVariable => INIT | CONF | RECONF | EVENT | STEP | INTER | DISCARDED | TERMINATED | ERROR,
-        Func::SetVariable => INST | INIT | CONF | RECONF | EVENT | STEP | INTER,
+        Func::GetVariable => INIT | CONF | RECONF | EVENT | STEP | INTER | DISCARDED | TERMINATED | ERROR | CT,
+        // In Continuous-Time Mode only inputs (the setters' check).
+        Func::SetVariable => INST | INIT | CONF | RECONF | EVENT | STEP | INTER | CT,
         Func::GetClock | Func::SetClock | Func::UpdateDiscreteStates | Func::EnterStepMode => EVENT,
         Func::GetVariableDependencies => INST | INIT | EVENT | STEP | DISCARDED | TERMINATED,
         Func::GetFMUState | Func::SerializedFMUStateSize | Func::SerializeFMUState => {
-            INST | INIT | EVENT | STEP | DISCARDED | TERMINATED
+            INST | INIT | EVENT | STEP | DISCARDED | TERMINATED | CT
         }
         Func::SetFMUState | Func::FreeFMUState | Func::DeserializeFMUState => {
-            INST | INIT | EVENT | STEP | DISCARDED | TERMINATED | ERROR
+            INST | INIT | EVENT | STEP | DISCARDED | TERMINATED | ERROR | CT
         }
-        Func::GetDirectionalDerivative => INIT | EVENT | STEP | DISCARDED | TERMINATED,
+        Func::GetDirectionalDerivative => INIT | EVENT | STEP | DISCARDED | TERMINATED | CT,
         Func::EnterConfigurationMode => INST | STEP,
         Func::ExitConfigurationMode => CONF | RECONF,
         Func::ClockProperties => INIT | EVENT | STEP | INTER,
@@ -91,6 +104,11 @@ pub const fn allowed(f: Func) -> u16 {
         Func::GetOutputDerivatives => STEP | DISCARDED | TERMINATED,
         Func::DoStep => STEP,
         Func::OtherInterface => ALL_BUT_FATAL,
+        Func::EnterContinuousTimeMode => EVENT,
+        Func::CompletedIntegratorStep | Func::SetContinuousStates => CT,
+        Func::SetTime => EVENT | CT,
+        Func::GetContinuous => INIT | EVENT | CT | TERMINATED | ERROR,
+        Func::GetNumbers => INST | INIT | EVENT | CT | TERMINATED | ERROR,
     }
 }
 

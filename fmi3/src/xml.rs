@@ -10,7 +10,21 @@ use fmi_core::xml::{
     check_table, declared_dependencies, dependency_text, documentation_html_for, ev, model_description_skeleton,
     type_attributes, variable_attributes, BytesEnd, BytesStart, Event, Header, XmlWriter,
 };
-use fmi_core::{Causality, Model, Start, Variable};
+use fmi_core::xml::{checked_model_exchange, ModelExchangeHeader};
+use fmi_core::{Causality, DependencyKind, MeInfo, Model, Start, Variable};
+
+/// An output's dependencies: with Model Exchange, one that declares none depends on the
+/// continuous states (in both interfaces), else as declared.
+fn fmi2_like_dependencies(
+    v: &Variable,
+    output: bool,
+    me: Option<&MeInfo>,
+) -> (Option<&'static [u32]>, Option<&'static [DependencyKind]>) {
+    match me {
+        Some(m) if output && v.dependencies.is_none() => (Some(m.state_vrs()), None),
+        _ => declared_dependencies(v, output),
+    }
+}
 
 use crate::instance::{instantiation_token, variables_with_time, Ty};
 
@@ -42,20 +56,45 @@ pub fn model_description<M: Model>() -> String {
     );
     let vars = variables_with_time::<M>();
     let token = instantiation_token::<M>();
+    let me = checked_model_exchange::<M>();
     let header = Header {
         fmi_version: "3.0",
         identity: ("instantiationToken", &token),
         generation_tool: "quadftc fmi3-cs",
         co_simulation: &CO_SIMULATION,
+        model_exchange: me.map(model_exchange_header),
     };
-    model_description_skeleton::<M>(&header, &vars, |w| typed_variables(w, &vars), model_structure::<M>)
+    model_description_skeleton::<M>(&header, &vars, |w| typed_variables(w, &vars, me), |w| model_structure::<M>(w, me))
 }
 
-fn typed_variables(w: &mut XmlWriter, vars: &[Variable]) {
+/// The ModelExchange capability flags (FMI 3.0 counts the event indicators from ModelStructure).
+fn model_exchange_header(me: &MeInfo) -> ModelExchangeHeader<'static> {
+    let f = |k: &'static str, v: &str| (k, v.to_string());
+    ModelExchangeHeader {
+        flags: vec![
+            f("needsExecutionTool", "false"),
+            f("canBeInstantiatedOnlyOncePerProcess", "false"),
+            f("canGetAndSetFMUState", "true"),
+            f("canSerializeFMUState", "true"),
+            f("providesDirectionalDerivatives", "false"),
+            f("providesAdjointDerivatives", "false"),
+            f("providesPerElementDependencies", "false"),
+            f("needsCompletedIntegratorStep", if me.needs_completed_integrator_step { "true" } else { "false" }),
+            f("providesEvaluateDiscreteStates", "false"),
+        ],
+        root: vec![],
+    }
+}
+
+fn typed_variables(w: &mut XmlWriter, vars: &[Variable], me: Option<&MeInfo>) {
     for v in vars {
         let mut e = BytesStart::new(Ty::of(&v.ty).name());
         variable_attributes(&mut e, v);
         type_attributes(&mut e, v);
+        // A derivative names its state (Model Exchange).
+        if let Some(x) = me.and_then(|m| m.state_of(v.vr)) {
+            e.push_attribute(("derivative", x.to_string().as_str()));
+        }
         // A String's start value is a child element in FMI 3.0.
         if let Some(Start::String(x)) = v.start {
             ev(w, Event::Start(e));
@@ -69,14 +108,30 @@ fn typed_variables(w: &mut XmlWriter, vars: &[Variable]) {
 
 /// ModelStructure: every output, then the initial unknowns (outputs with initial approx or
 /// calculated, and calculated parameters), in value-reference order.
-fn model_structure<M: Model>(w: &mut XmlWriter) {
+fn model_structure<M: Model>(w: &mut XmlWriter, me: Option<&MeInfo>) {
     let mut table: Vec<&Variable> = M::variables().iter().collect();
     table.sort_by_key(|v| v.vr);
-    for (element, outputs) in [("Output", true), ("InitialUnknown", false)] {
-        for v in table.iter().filter(|v| if outputs { v.is_output() } else { v.is_initial_unknown() }) {
+    let derivative = |v: &Variable| me.is_some_and(|m| m.state_of(v.vr).is_some());
+    let initial = |v: &Variable| v.is_initial_unknown() || me.is_some_and(|m| m.is_state_or_derivative(v.vr));
+    // The schema's order: Output, ContinuousStateDerivative, (ClockedState,) InitialUnknown,
+    // EventIndicator.
+    for (element, kind) in
+        [("Output", 0), ("ContinuousStateDerivative", 1), ("InitialUnknown", 2), ("EventIndicator", 3)]
+    {
+        let outputs = kind == 0;
+        for v in table.iter().filter(|v| match kind {
+            0 => v.is_output(),
+            1 => derivative(v),
+            2 => initial(v),
+            _ => me.is_some_and(|m| m.event_indicators.contains(&v.vr)),
+        }) {
             let mut u = BytesStart::new(element);
             u.push_attribute(("valueReference", v.vr.to_string().as_str()));
-            if let (Some(deps), kinds) = declared_dependencies(v, outputs) {
+            if kind == 1 || kind == 3 || (kind == 2 && !v.is_initial_unknown()) {
+                ev(w, Event::Empty(u));
+                continue;
+            }
+            if let (Some(deps), kinds) = fmi2_like_dependencies(v, outputs, me) {
                 let (vrs, kinds) = dependency_text(deps, kinds, |vr| vr as usize);
                 u.push_attribute(("dependencies", vrs.as_str()));
                 if let Some(k) = kinds {
