@@ -35,7 +35,9 @@ fn packaged_binaries_need_only_the_c_runtime() {
             .filter_map(|s| elf.dynstrtab.get_at(s.st_name))
             .filter(|n| n.starts_with("fmi2"))
             .collect();
-        assert_eq!(exported.len(), 34, "{id}.so exports {exported:?}");
+        // The plant adds the ten Model Exchange functions.
+        let expected = if id == "quadplant" { 44 } else { 34 };
+        assert_eq!(exported.len(), expected, "{id}.so exports {exported:?}");
         let mut md = String::new();
         zip.by_name("modelDescription.xml").unwrap().read_to_string(&mut md).unwrap();
         let committed = common::root().join("fmu").join(id).join("modelDescription.xml");

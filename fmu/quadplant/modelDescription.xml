@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="quadplant" guid="{8adccaf3-e165-57c5-9ae0-b82c17860390}" description="Quadcopter plant: the paper&apos;s model (Nguyen &amp; Hong 2019, eq. 1) or a rigid-body model, rotor limits, injectable faults, sensor noise, ground contact" author="quadftc developers" version="0.1.0" generationTool="quadftc fmi2-cs" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="2.0" modelName="quadplant" guid="{53fb94e4-2e71-52cb-92d7-a74be1fabb4e}" description="Quadcopter plant: the paper&apos;s model (Nguyen &amp; Hong 2019, eq. 1) or a rigid-body model, rotor limits, injectable faults, sensor noise, ground contact" author="quadftc developers" version="0.1.0" generationTool="quadftc fmi2-cs" variableNamingConvention="flat" numberOfEventIndicators="2">
+  <ModelExchange modelIdentifier="quadplant" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="quadplant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -29,8 +30,17 @@
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>
     </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N/s">
+      <BaseUnit kg="1" m="1" s="-3"/>
     </Unit>
     <Unit name="N.s2">
       <BaseUnit kg="1" m="1"/>
@@ -381,95 +391,271 @@
       <Real unit="s" start="-1"/>
     </ScalarVariable>
     <!-- index 81 -->
-    <ScalarVariable name="m" valueReference="80" description="Mass" causality="parameter" variability="fixed">
-      <Real unit="kg" min="1e-6" start="0.65"/>
+    <ScalarVariable name="state_x" valueReference="80" description="Model Exchange state: position x (world)" causality="local" variability="continuous">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- index 82 -->
-    <ScalarVariable name="L" valueReference="81" description="Arm length" causality="parameter" variability="fixed">
-      <Real unit="m" min="1e-6" start="0.23"/>
+    <ScalarVariable name="state_y" valueReference="81" description="Model Exchange state: position y" causality="local" variability="continuous">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- index 83 -->
-    <ScalarVariable name="Ix" valueReference="82" description="Moment of inertia about body x" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="1e-9" start="0.0075"/>
+    <ScalarVariable name="state_z" valueReference="82" description="Model Exchange state: altitude z" causality="local" variability="continuous">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- index 84 -->
-    <ScalarVariable name="Iy" valueReference="83" description="Moment of inertia about body y" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="1e-9" start="0.0075"/>
+    <ScalarVariable name="state_vx" valueReference="83" description="Model Exchange state: velocity x (world)" causality="local" variability="continuous">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 85 -->
-    <ScalarVariable name="Iz" valueReference="84" description="Moment of inertia about body z" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="1e-9" start="0.013"/>
+    <ScalarVariable name="state_vy" valueReference="84" description="Model Exchange state: velocity y" causality="local" variability="continuous">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 86 -->
-    <ScalarVariable name="b" valueReference="85" description="Thrust coefficient (F = b w^2)" causality="parameter" variability="fixed">
-      <Real unit="N.s2" min="1e-12" start="3.13e-5"/>
+    <ScalarVariable name="state_vz" valueReference="85" description="Model Exchange state: velocity z" causality="local" variability="continuous">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 87 -->
-    <ScalarVariable name="d" valueReference="86" description="Drag torque coefficient (tau = d w^2)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s2" min="0" start="7.5e-7"/>
+    <ScalarVariable name="state_qw" valueReference="86" description="Model Exchange state: attitude quaternion w (body to world; renormalised at events)" causality="local" variability="continuous">
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 88 -->
-    <ScalarVariable name="J_m" valueReference="87" description="Rotor inertia (gyroscopic term)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="0" start="6e-5"/>
+    <ScalarVariable name="state_qx" valueReference="87" description="Model Exchange state: attitude quaternion x" causality="local" variability="continuous">
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 89 -->
-    <ScalarVariable name="K1" valueReference="88" description="Rotational drag about x (assumed: not in the paper)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s" min="0" start="0.012"/>
+    <ScalarVariable name="state_qy" valueReference="88" description="Model Exchange state: attitude quaternion y" causality="local" variability="continuous">
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 90 -->
-    <ScalarVariable name="K2" valueReference="89" description="Rotational drag about y (assumed)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s" min="0" start="0.012"/>
+    <ScalarVariable name="state_qz" valueReference="89" description="Model Exchange state: attitude quaternion z" causality="local" variability="continuous">
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 91 -->
-    <ScalarVariable name="K3" valueReference="90" description="Rotational drag about z (assumed)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s" min="0" start="0.012"/>
+    <ScalarVariable name="state_p" valueReference="90" description="Model Exchange state: body rate p" causality="local" variability="continuous">
+      <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- index 92 -->
-    <ScalarVariable name="K4" valueReference="91" description="Translational drag along x (assumed)" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" min="0" start="0.01"/>
+    <ScalarVariable name="state_q" valueReference="91" description="Model Exchange state: body rate q" causality="local" variability="continuous">
+      <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- index 93 -->
-    <ScalarVariable name="K5" valueReference="92" description="Translational drag along y (assumed)" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" min="0" start="0.01"/>
+    <ScalarVariable name="state_r" valueReference="92" description="Model Exchange state: body rate r" causality="local" variability="continuous">
+      <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- index 94 -->
-    <ScalarVariable name="K6" valueReference="93" description="Translational drag along z (assumed)" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" min="0" start="0.01"/>
+    <ScalarVariable name="state_F_lag_1" valueReference="93" description="Model Exchange state: lagged thrust command of rotor 1 (motor lag)" causality="local" variability="continuous">
+      <Real unit="N"/>
     </ScalarVariable>
     <!-- index 95 -->
-    <ScalarVariable name="g" valueReference="94" description="Gravity" causality="parameter" variability="fixed">
+    <ScalarVariable name="state_F_lag_2" valueReference="94" description="Model Exchange state: lagged thrust command of rotor 2" causality="local" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 96 -->
+    <ScalarVariable name="state_F_lag_3" valueReference="95" description="Model Exchange state: lagged thrust command of rotor 3" causality="local" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 97 -->
+    <ScalarVariable name="state_F_lag_4" valueReference="96" description="Model Exchange state: lagged thrust command of rotor 4" causality="local" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 98 -->
+    <ScalarVariable name="state_gust_s" valueReference="97" description="Model Exchange state: distance the gust has travelled past the vehicle" causality="local" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 99 -->
+    <ScalarVariable name="der(state_x)" valueReference="98" description="Derivative of state_x (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous">
+      <Real unit="m/s" derivative="81"/>
+    </ScalarVariable>
+    <!-- index 100 -->
+    <ScalarVariable name="der(state_y)" valueReference="99" description="Derivative of state_y (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous">
+      <Real unit="m/s" derivative="82"/>
+    </ScalarVariable>
+    <!-- index 101 -->
+    <ScalarVariable name="der(state_z)" valueReference="100" description="Derivative of state_z (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous">
+      <Real unit="m/s" derivative="83"/>
+    </ScalarVariable>
+    <!-- index 102 -->
+    <ScalarVariable name="der(state_vx)" valueReference="101" description="Derivative of state_vx (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous">
+      <Real unit="m/s2" derivative="84"/>
+    </ScalarVariable>
+    <!-- index 103 -->
+    <ScalarVariable name="der(state_vy)" valueReference="102" description="Derivative of state_vy (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous">
+      <Real unit="m/s2" derivative="85"/>
+    </ScalarVariable>
+    <!-- index 104 -->
+    <ScalarVariable name="der(state_vz)" valueReference="103" description="Derivative of state_vz (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous">
+      <Real unit="m/s2" derivative="86"/>
+    </ScalarVariable>
+    <!-- index 105 -->
+    <ScalarVariable name="der(state_qw)" valueReference="104" description="Derivative of state_qw (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous">
+      <Real unit="1/s" derivative="87"/>
+    </ScalarVariable>
+    <!-- index 106 -->
+    <ScalarVariable name="der(state_qx)" valueReference="105" description="Derivative of state_qx (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous">
+      <Real unit="1/s" derivative="88"/>
+    </ScalarVariable>
+    <!-- index 107 -->
+    <ScalarVariable name="der(state_qy)" valueReference="106" description="Derivative of state_qy (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous">
+      <Real unit="1/s" derivative="89"/>
+    </ScalarVariable>
+    <!-- index 108 -->
+    <ScalarVariable name="der(state_qz)" valueReference="107" description="Derivative of state_qz (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous">
+      <Real unit="1/s" derivative="90"/>
+    </ScalarVariable>
+    <!-- index 109 -->
+    <ScalarVariable name="der(state_p)" valueReference="108" description="Derivative of state_p (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous">
+      <Real unit="rad/s2" derivative="91"/>
+    </ScalarVariable>
+    <!-- index 110 -->
+    <ScalarVariable name="der(state_q)" valueReference="109" description="Derivative of state_q (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous">
+      <Real unit="rad/s2" derivative="92"/>
+    </ScalarVariable>
+    <!-- index 111 -->
+    <ScalarVariable name="der(state_r)" valueReference="110" description="Derivative of state_r (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous">
+      <Real unit="rad/s2" derivative="93"/>
+    </ScalarVariable>
+    <!-- index 112 -->
+    <ScalarVariable name="der(state_F_lag_1)" valueReference="111" description="Derivative of state_F_lag_1 (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous">
+      <Real unit="N/s" derivative="94"/>
+    </ScalarVariable>
+    <!-- index 113 -->
+    <ScalarVariable name="der(state_F_lag_2)" valueReference="112" description="Derivative of state_F_lag_2 (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous">
+      <Real unit="N/s" derivative="95"/>
+    </ScalarVariable>
+    <!-- index 114 -->
+    <ScalarVariable name="der(state_F_lag_3)" valueReference="113" description="Derivative of state_F_lag_3 (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous">
+      <Real unit="N/s" derivative="96"/>
+    </ScalarVariable>
+    <!-- index 115 -->
+    <ScalarVariable name="der(state_F_lag_4)" valueReference="114" description="Derivative of state_F_lag_4 (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous">
+      <Real unit="N/s" derivative="97"/>
+    </ScalarVariable>
+    <!-- index 116 -->
+    <ScalarVariable name="der(state_gust_s)" valueReference="115" description="Derivative of state_gust_s (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous">
+      <Real unit="m/s" derivative="98"/>
+    </ScalarVariable>
+    <!-- index 117 -->
+    <ScalarVariable name="event_touchdown" valueReference="116" description="Event indicator: the altitude, a touchdown where it falls through 0 (1 when not in use)" causality="local" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 118 -->
+    <ScalarVariable name="event_liftoff" valueReference="117" description="Event indicator: on the ground, lift minus weight, a lift-off where it rises through 0 (1 in the air)" causality="local" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 119 -->
+    <ScalarVariable name="noise_period" valueReference="118" description="Model Exchange: period of the sensor-noise samples (time events; Co-Simulation draws one per communication point)" causality="parameter" variability="fixed">
+      <Real unit="s" min="1e-6" start="0.001"/>
+    </ScalarVariable>
+    <!-- index 120 -->
+    <ScalarVariable name="m" valueReference="119" description="Mass" causality="parameter" variability="fixed">
+      <Real unit="kg" min="1e-6" start="0.65"/>
+    </ScalarVariable>
+    <!-- index 121 -->
+    <ScalarVariable name="L" valueReference="120" description="Arm length" causality="parameter" variability="fixed">
+      <Real unit="m" min="1e-6" start="0.23"/>
+    </ScalarVariable>
+    <!-- index 122 -->
+    <ScalarVariable name="Ix" valueReference="121" description="Moment of inertia about body x" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="1e-9" start="0.0075"/>
+    </ScalarVariable>
+    <!-- index 123 -->
+    <ScalarVariable name="Iy" valueReference="122" description="Moment of inertia about body y" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="1e-9" start="0.0075"/>
+    </ScalarVariable>
+    <!-- index 124 -->
+    <ScalarVariable name="Iz" valueReference="123" description="Moment of inertia about body z" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="1e-9" start="0.013"/>
+    </ScalarVariable>
+    <!-- index 125 -->
+    <ScalarVariable name="b" valueReference="124" description="Thrust coefficient (F = b w^2)" causality="parameter" variability="fixed">
+      <Real unit="N.s2" min="1e-12" start="3.13e-5"/>
+    </ScalarVariable>
+    <!-- index 126 -->
+    <ScalarVariable name="d" valueReference="125" description="Drag torque coefficient (tau = d w^2)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s2" min="0" start="7.5e-7"/>
+    </ScalarVariable>
+    <!-- index 127 -->
+    <ScalarVariable name="J_m" valueReference="126" description="Rotor inertia (gyroscopic term)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0" start="6e-5"/>
+    </ScalarVariable>
+    <!-- index 128 -->
+    <ScalarVariable name="K1" valueReference="127" description="Rotational drag about x (assumed: not in the paper)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s" min="0" start="0.012"/>
+    </ScalarVariable>
+    <!-- index 129 -->
+    <ScalarVariable name="K2" valueReference="128" description="Rotational drag about y (assumed)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s" min="0" start="0.012"/>
+    </ScalarVariable>
+    <!-- index 130 -->
+    <ScalarVariable name="K3" valueReference="129" description="Rotational drag about z (assumed)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s" min="0" start="0.012"/>
+    </ScalarVariable>
+    <!-- index 131 -->
+    <ScalarVariable name="K4" valueReference="130" description="Translational drag along x (assumed)" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0" start="0.01"/>
+    </ScalarVariable>
+    <!-- index 132 -->
+    <ScalarVariable name="K5" valueReference="131" description="Translational drag along y (assumed)" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0" start="0.01"/>
+    </ScalarVariable>
+    <!-- index 133 -->
+    <ScalarVariable name="K6" valueReference="132" description="Translational drag along z (assumed)" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0" start="0.01"/>
+    </ScalarVariable>
+    <!-- index 134 -->
+    <ScalarVariable name="g" valueReference="133" description="Gravity" causality="parameter" variability="fixed">
       <Real unit="m/s2" min="0" start="9.81"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="16" dependencies=""/>
-      <Unknown index="17" dependencies=""/>
-      <Unknown index="18" dependencies=""/>
-      <Unknown index="19" dependencies=""/>
-      <Unknown index="20" dependencies=""/>
-      <Unknown index="21" dependencies=""/>
-      <Unknown index="22" dependencies=""/>
-      <Unknown index="23" dependencies=""/>
-      <Unknown index="24" dependencies=""/>
-      <Unknown index="25" dependencies=""/>
-      <Unknown index="26" dependencies=""/>
-      <Unknown index="27" dependencies=""/>
-      <Unknown index="28" dependencies=""/>
-      <Unknown index="29" dependencies=""/>
-      <Unknown index="30" dependencies=""/>
-      <Unknown index="31" dependencies=""/>
-      <Unknown index="32" dependencies=""/>
-      <Unknown index="33" dependencies=""/>
-      <Unknown index="34" dependencies=""/>
-      <Unknown index="35" dependencies=""/>
-      <Unknown index="36" dependencies=""/>
-      <Unknown index="37" dependencies=""/>
-      <Unknown index="38" dependencies=""/>
-      <Unknown index="39" dependencies=""/>
-      <Unknown index="40" dependencies=""/>
-      <Unknown index="41" dependencies=""/>
+      <Unknown index="16" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="17" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="18" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="19" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="20" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="21" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="22" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="23" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="24" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="25" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="26" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="27" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="28" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="29" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="30" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="31" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="32" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="33" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="34" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="35" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="36" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="37" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="38" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="39" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="40" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="41" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="99"/>
+      <Unknown index="100"/>
+      <Unknown index="101"/>
+      <Unknown index="102"/>
+      <Unknown index="103"/>
+      <Unknown index="104"/>
+      <Unknown index="105"/>
+      <Unknown index="106"/>
+      <Unknown index="107"/>
+      <Unknown index="108"/>
+      <Unknown index="109"/>
+      <Unknown index="110"/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
+      <Unknown index="113"/>
+      <Unknown index="114"/>
+      <Unknown index="115"/>
+      <Unknown index="116"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="16" dependencies="50 58 60"/>
       <Unknown index="17" dependencies="51 58 60"/>
@@ -497,6 +683,42 @@
       <Unknown index="39" dependencies="42 50 51 52 54 60 62 63 64 65 66 67 68 69 70 71 72 73"/>
       <Unknown index="40" dependencies="42 50 51 52 54 60 62 63 64 65 66 67 68 69 70 71 72 73"/>
       <Unknown index="41" dependencies="42 50 51 52 54 60 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+      <Unknown index="87"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
+      <Unknown index="91"/>
+      <Unknown index="92"/>
+      <Unknown index="93"/>
+      <Unknown index="94"/>
+      <Unknown index="95"/>
+      <Unknown index="96"/>
+      <Unknown index="97"/>
+      <Unknown index="98"/>
+      <Unknown index="99"/>
+      <Unknown index="100"/>
+      <Unknown index="101"/>
+      <Unknown index="102"/>
+      <Unknown index="103"/>
+      <Unknown index="104"/>
+      <Unknown index="105"/>
+      <Unknown index="106"/>
+      <Unknown index="107"/>
+      <Unknown index="108"/>
+      <Unknown index="109"/>
+      <Unknown index="110"/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
+      <Unknown index="113"/>
+      <Unknown index="114"/>
+      <Unknown index="115"/>
+      <Unknown index="116"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -13,6 +13,8 @@ use crate::wind::{Wind, FT, H_MIN};
 use crate::{Contact, Ground, ModelKind, Quad, Rotors, Vehicle};
 use quad_model::aero::Aero;
 
+pub mod me;
+
 /// Largest internal sub-step [s].
 pub const MAX_SUBSTEP: f64 = 1e-3;
 

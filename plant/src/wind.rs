@@ -135,6 +135,27 @@ impl Wind {
         w
     }
 
+    /// Dryden turbulence is on (a sampled process: Co-Simulation only).
+    pub fn is_turbulent(&self) -> bool {
+        self.turbulent()
+    }
+    /// A gust is configured.
+    pub fn is_gusty(&self) -> bool {
+        self.gusty()
+    }
+    /// When the gust starts, since the start [s].
+    pub fn gust_start(&self) -> f64 {
+        self.env.gust_start
+    }
+    /// The distance the gust has travelled past the vehicle [m] (a continuous state in Model
+    /// Exchange).
+    pub fn gust_distance(&self) -> f64 {
+        self.gust_s
+    }
+    pub fn set_gust_distance(&mut self, s: f64) {
+        self.gust_s = s;
+    }
+
     fn turbulent(&self) -> bool {
         self.env.turbulence_w20 > 0.0
     }
@@ -200,6 +221,11 @@ impl Wind {
     /// The wind at a vehicle at `pos` [m/s, world]. Only the parts configured are summed, so
     /// in still air it is exactly zero (and the drag's v - wind is v to the bit).
     pub fn at(&self, pos: &Vector3<f64>) -> Vector3<f64> {
+        self.at_with(pos, &self.input)
+    }
+
+    /// The same with the wind input `input` in place of the one held.
+    pub fn at_with(&self, pos: &Vector3<f64>, input: &Vector3<f64>) -> Vector3<f64> {
         let mut w = Vector3::zeros();
         if self.env.wind_speed != 0.0 {
             w += self.mean(pos[2]);
@@ -210,7 +236,7 @@ impl Wind {
         if self.gusty() {
             w += self.gust();
         }
-        w + self.input
+        w + input
     }
 
     /// The speed at which a vehicle at `pos` moving at `vel` crosses the frozen field [m/s].

@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="quadplant" instantiationToken="{8adccaf3-e165-57c5-9ae0-b82c17860390}" description="Quadcopter plant: the paper&apos;s model (Nguyen &amp; Hong 2019, eq. 1) or a rigid-body model, rotor limits, injectable faults, sensor noise, ground contact" author="quadftc developers" version="0.1.0" generationTool="quadftc fmi3-cs" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="quadplant" instantiationToken="{53fb94e4-2e71-52cb-92d7-a74be1fabb4e}" description="Quadcopter plant: the paper&apos;s model (Nguyen &amp; Hong 2019, eq. 1) or a rigid-body model, rotor limits, injectable faults, sensor noise, ground contact" author="quadftc developers" version="0.1.0" generationTool="quadftc fmi3-cs" variableNamingConvention="flat">
+  <ModelExchange modelIdentifier="quadplant" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" needsCompletedIntegratorStep="true" providesEvaluateDiscreteStates="false"/>
   <CoSimulation modelIdentifier="quadplant" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -29,8 +30,17 @@
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>
     </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N/s">
+      <BaseUnit kg="1" m="1" s="-3"/>
     </Unit>
     <Unit name="N.s2">
       <BaseUnit kg="1" m="1"/>
@@ -140,50 +150,107 @@
     <Float64 name="parasitic_drag_y" valueReference="77" description="Parasitic drag cy along body y" causality="parameter" variability="fixed" unit="N.s2/m2" min="0" start="0"/>
     <Float64 name="parasitic_drag_z" valueReference="78" description="Parasitic drag cz along body z" causality="parameter" variability="fixed" unit="N.s2/m2" min="0" start="0"/>
     <Float64 name="motor_tau_down" valueReference="79" description="Motor time constant while braking (negative: motor_tau)" causality="parameter" variability="fixed" unit="s" start="-1"/>
-    <Float64 name="m" valueReference="80" description="Mass" causality="parameter" variability="fixed" unit="kg" min="1e-6" start="0.65"/>
-    <Float64 name="L" valueReference="81" description="Arm length" causality="parameter" variability="fixed" unit="m" min="1e-6" start="0.23"/>
-    <Float64 name="Ix" valueReference="82" description="Moment of inertia about body x" causality="parameter" variability="fixed" unit="kg.m2" min="1e-9" start="0.0075"/>
-    <Float64 name="Iy" valueReference="83" description="Moment of inertia about body y" causality="parameter" variability="fixed" unit="kg.m2" min="1e-9" start="0.0075"/>
-    <Float64 name="Iz" valueReference="84" description="Moment of inertia about body z" causality="parameter" variability="fixed" unit="kg.m2" min="1e-9" start="0.013"/>
-    <Float64 name="b" valueReference="85" description="Thrust coefficient (F = b w^2)" causality="parameter" variability="fixed" unit="N.s2" min="1e-12" start="3.13e-5"/>
-    <Float64 name="d" valueReference="86" description="Drag torque coefficient (tau = d w^2)" causality="parameter" variability="fixed" unit="N.m.s2" min="0" start="7.5e-7"/>
-    <Float64 name="J_m" valueReference="87" description="Rotor inertia (gyroscopic term)" causality="parameter" variability="fixed" unit="kg.m2" min="0" start="6e-5"/>
-    <Float64 name="K1" valueReference="88" description="Rotational drag about x (assumed: not in the paper)" causality="parameter" variability="fixed" unit="N.m.s" min="0" start="0.012"/>
-    <Float64 name="K2" valueReference="89" description="Rotational drag about y (assumed)" causality="parameter" variability="fixed" unit="N.m.s" min="0" start="0.012"/>
-    <Float64 name="K3" valueReference="90" description="Rotational drag about z (assumed)" causality="parameter" variability="fixed" unit="N.m.s" min="0" start="0.012"/>
-    <Float64 name="K4" valueReference="91" description="Translational drag along x (assumed)" causality="parameter" variability="fixed" unit="N.s/m" min="0" start="0.01"/>
-    <Float64 name="K5" valueReference="92" description="Translational drag along y (assumed)" causality="parameter" variability="fixed" unit="N.s/m" min="0" start="0.01"/>
-    <Float64 name="K6" valueReference="93" description="Translational drag along z (assumed)" causality="parameter" variability="fixed" unit="N.s/m" min="0" start="0.01"/>
-    <Float64 name="g" valueReference="94" description="Gravity" causality="parameter" variability="fixed" unit="m/s2" min="0" start="9.81"/>
-    <Float64 name="time" valueReference="95" description="Simulation time (the independent variable)" causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="state_x" valueReference="80" description="Model Exchange state: position x (world)" causality="local" variability="continuous" unit="m"/>
+    <Float64 name="state_y" valueReference="81" description="Model Exchange state: position y" causality="local" variability="continuous" unit="m"/>
+    <Float64 name="state_z" valueReference="82" description="Model Exchange state: altitude z" causality="local" variability="continuous" unit="m"/>
+    <Float64 name="state_vx" valueReference="83" description="Model Exchange state: velocity x (world)" causality="local" variability="continuous" unit="m/s"/>
+    <Float64 name="state_vy" valueReference="84" description="Model Exchange state: velocity y" causality="local" variability="continuous" unit="m/s"/>
+    <Float64 name="state_vz" valueReference="85" description="Model Exchange state: velocity z" causality="local" variability="continuous" unit="m/s"/>
+    <Float64 name="state_qw" valueReference="86" description="Model Exchange state: attitude quaternion w (body to world; renormalised at events)" causality="local" variability="continuous" unit="1"/>
+    <Float64 name="state_qx" valueReference="87" description="Model Exchange state: attitude quaternion x" causality="local" variability="continuous" unit="1"/>
+    <Float64 name="state_qy" valueReference="88" description="Model Exchange state: attitude quaternion y" causality="local" variability="continuous" unit="1"/>
+    <Float64 name="state_qz" valueReference="89" description="Model Exchange state: attitude quaternion z" causality="local" variability="continuous" unit="1"/>
+    <Float64 name="state_p" valueReference="90" description="Model Exchange state: body rate p" causality="local" variability="continuous" unit="rad/s"/>
+    <Float64 name="state_q" valueReference="91" description="Model Exchange state: body rate q" causality="local" variability="continuous" unit="rad/s"/>
+    <Float64 name="state_r" valueReference="92" description="Model Exchange state: body rate r" causality="local" variability="continuous" unit="rad/s"/>
+    <Float64 name="state_F_lag_1" valueReference="93" description="Model Exchange state: lagged thrust command of rotor 1 (motor lag)" causality="local" variability="continuous" unit="N"/>
+    <Float64 name="state_F_lag_2" valueReference="94" description="Model Exchange state: lagged thrust command of rotor 2" causality="local" variability="continuous" unit="N"/>
+    <Float64 name="state_F_lag_3" valueReference="95" description="Model Exchange state: lagged thrust command of rotor 3" causality="local" variability="continuous" unit="N"/>
+    <Float64 name="state_F_lag_4" valueReference="96" description="Model Exchange state: lagged thrust command of rotor 4" causality="local" variability="continuous" unit="N"/>
+    <Float64 name="state_gust_s" valueReference="97" description="Model Exchange state: distance the gust has travelled past the vehicle" causality="local" variability="continuous" unit="m"/>
+    <Float64 name="der(state_x)" valueReference="98" description="Derivative of state_x (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous" unit="m/s" derivative="80"/>
+    <Float64 name="der(state_y)" valueReference="99" description="Derivative of state_y (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous" unit="m/s" derivative="81"/>
+    <Float64 name="der(state_z)" valueReference="100" description="Derivative of state_z (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous" unit="m/s" derivative="82"/>
+    <Float64 name="der(state_vx)" valueReference="101" description="Derivative of state_vx (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous" unit="m/s2" derivative="83"/>
+    <Float64 name="der(state_vy)" valueReference="102" description="Derivative of state_vy (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous" unit="m/s2" derivative="84"/>
+    <Float64 name="der(state_vz)" valueReference="103" description="Derivative of state_vz (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous" unit="m/s2" derivative="85"/>
+    <Float64 name="der(state_qw)" valueReference="104" description="Derivative of state_qw (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous" unit="1/s" derivative="86"/>
+    <Float64 name="der(state_qx)" valueReference="105" description="Derivative of state_qx (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous" unit="1/s" derivative="87"/>
+    <Float64 name="der(state_qy)" valueReference="106" description="Derivative of state_qy (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous" unit="1/s" derivative="88"/>
+    <Float64 name="der(state_qz)" valueReference="107" description="Derivative of state_qz (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous" unit="1/s" derivative="89"/>
+    <Float64 name="der(state_p)" valueReference="108" description="Derivative of state_p (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous" unit="rad/s2" derivative="90"/>
+    <Float64 name="der(state_q)" valueReference="109" description="Derivative of state_q (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous" unit="rad/s2" derivative="91"/>
+    <Float64 name="der(state_r)" valueReference="110" description="Derivative of state_r (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous" unit="rad/s2" derivative="92"/>
+    <Float64 name="der(state_F_lag_1)" valueReference="111" description="Derivative of state_F_lag_1 (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous" unit="N/s" derivative="93"/>
+    <Float64 name="der(state_F_lag_2)" valueReference="112" description="Derivative of state_F_lag_2 (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous" unit="N/s" derivative="94"/>
+    <Float64 name="der(state_F_lag_3)" valueReference="113" description="Derivative of state_F_lag_3 (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous" unit="N/s" derivative="95"/>
+    <Float64 name="der(state_F_lag_4)" valueReference="114" description="Derivative of state_F_lag_4 (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous" unit="N/s" derivative="96"/>
+    <Float64 name="der(state_gust_s)" valueReference="115" description="Derivative of state_gust_s (Model Exchange; in Co-Simulation at the last communication point)" causality="local" variability="continuous" unit="m/s" derivative="97"/>
+    <Float64 name="event_touchdown" valueReference="116" description="Event indicator: the altitude, a touchdown where it falls through 0 (1 when not in use)" causality="local" variability="continuous" unit="m"/>
+    <Float64 name="event_liftoff" valueReference="117" description="Event indicator: on the ground, lift minus weight, a lift-off where it rises through 0 (1 in the air)" causality="local" variability="continuous" unit="N"/>
+    <Float64 name="noise_period" valueReference="118" description="Model Exchange: period of the sensor-noise samples (time events; Co-Simulation draws one per communication point)" causality="parameter" variability="fixed" unit="s" min="1e-6" start="0.001"/>
+    <Float64 name="m" valueReference="119" description="Mass" causality="parameter" variability="fixed" unit="kg" min="1e-6" start="0.65"/>
+    <Float64 name="L" valueReference="120" description="Arm length" causality="parameter" variability="fixed" unit="m" min="1e-6" start="0.23"/>
+    <Float64 name="Ix" valueReference="121" description="Moment of inertia about body x" causality="parameter" variability="fixed" unit="kg.m2" min="1e-9" start="0.0075"/>
+    <Float64 name="Iy" valueReference="122" description="Moment of inertia about body y" causality="parameter" variability="fixed" unit="kg.m2" min="1e-9" start="0.0075"/>
+    <Float64 name="Iz" valueReference="123" description="Moment of inertia about body z" causality="parameter" variability="fixed" unit="kg.m2" min="1e-9" start="0.013"/>
+    <Float64 name="b" valueReference="124" description="Thrust coefficient (F = b w^2)" causality="parameter" variability="fixed" unit="N.s2" min="1e-12" start="3.13e-5"/>
+    <Float64 name="d" valueReference="125" description="Drag torque coefficient (tau = d w^2)" causality="parameter" variability="fixed" unit="N.m.s2" min="0" start="7.5e-7"/>
+    <Float64 name="J_m" valueReference="126" description="Rotor inertia (gyroscopic term)" causality="parameter" variability="fixed" unit="kg.m2" min="0" start="6e-5"/>
+    <Float64 name="K1" valueReference="127" description="Rotational drag about x (assumed: not in the paper)" causality="parameter" variability="fixed" unit="N.m.s" min="0" start="0.012"/>
+    <Float64 name="K2" valueReference="128" description="Rotational drag about y (assumed)" causality="parameter" variability="fixed" unit="N.m.s" min="0" start="0.012"/>
+    <Float64 name="K3" valueReference="129" description="Rotational drag about z (assumed)" causality="parameter" variability="fixed" unit="N.m.s" min="0" start="0.012"/>
+    <Float64 name="K4" valueReference="130" description="Translational drag along x (assumed)" causality="parameter" variability="fixed" unit="N.s/m" min="0" start="0.01"/>
+    <Float64 name="K5" valueReference="131" description="Translational drag along y (assumed)" causality="parameter" variability="fixed" unit="N.s/m" min="0" start="0.01"/>
+    <Float64 name="K6" valueReference="132" description="Translational drag along z (assumed)" causality="parameter" variability="fixed" unit="N.s/m" min="0" start="0.01"/>
+    <Float64 name="g" valueReference="133" description="Gravity" causality="parameter" variability="fixed" unit="m/s2" min="0" start="9.81"/>
+    <Float64 name="time" valueReference="134" description="Simulation time (the independent variable)" causality="independent" variability="continuous" unit="s"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="15" dependencies=""/>
-    <Output valueReference="16" dependencies=""/>
-    <Output valueReference="17" dependencies=""/>
-    <Output valueReference="18" dependencies=""/>
-    <Output valueReference="19" dependencies=""/>
-    <Output valueReference="20" dependencies=""/>
-    <Output valueReference="21" dependencies=""/>
-    <Output valueReference="22" dependencies=""/>
-    <Output valueReference="23" dependencies=""/>
-    <Output valueReference="24" dependencies=""/>
-    <Output valueReference="25" dependencies=""/>
-    <Output valueReference="26" dependencies=""/>
-    <Output valueReference="27" dependencies=""/>
-    <Output valueReference="28" dependencies=""/>
-    <Output valueReference="29" dependencies=""/>
-    <Output valueReference="30" dependencies=""/>
-    <Output valueReference="31" dependencies=""/>
-    <Output valueReference="32" dependencies=""/>
-    <Output valueReference="33" dependencies=""/>
-    <Output valueReference="34" dependencies=""/>
-    <Output valueReference="35" dependencies=""/>
-    <Output valueReference="36" dependencies=""/>
-    <Output valueReference="37" dependencies=""/>
-    <Output valueReference="38" dependencies=""/>
-    <Output valueReference="39" dependencies=""/>
-    <Output valueReference="40" dependencies=""/>
+    <Output valueReference="15" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="16" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="17" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="18" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="19" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="20" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="21" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="22" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="23" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="24" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="25" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="26" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="27" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="28" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="29" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="30" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="31" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="32" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="33" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="34" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="35" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="36" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="37" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="38" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="39" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="40" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <ContinuousStateDerivative valueReference="98"/>
+    <ContinuousStateDerivative valueReference="99"/>
+    <ContinuousStateDerivative valueReference="100"/>
+    <ContinuousStateDerivative valueReference="101"/>
+    <ContinuousStateDerivative valueReference="102"/>
+    <ContinuousStateDerivative valueReference="103"/>
+    <ContinuousStateDerivative valueReference="104"/>
+    <ContinuousStateDerivative valueReference="105"/>
+    <ContinuousStateDerivative valueReference="106"/>
+    <ContinuousStateDerivative valueReference="107"/>
+    <ContinuousStateDerivative valueReference="108"/>
+    <ContinuousStateDerivative valueReference="109"/>
+    <ContinuousStateDerivative valueReference="110"/>
+    <ContinuousStateDerivative valueReference="111"/>
+    <ContinuousStateDerivative valueReference="112"/>
+    <ContinuousStateDerivative valueReference="113"/>
+    <ContinuousStateDerivative valueReference="114"/>
+    <ContinuousStateDerivative valueReference="115"/>
     <InitialUnknown valueReference="15" dependencies="49 57 59"/>
     <InitialUnknown valueReference="16" dependencies="50 57 59"/>
     <InitialUnknown valueReference="17" dependencies="51 53 57 59"/>
@@ -210,5 +277,43 @@
     <InitialUnknown valueReference="38" dependencies="41 49 50 51 53 59 61 62 63 64 65 66 67 68 69 70 71 72"/>
     <InitialUnknown valueReference="39" dependencies="41 49 50 51 53 59 61 62 63 64 65 66 67 68 69 70 71 72"/>
     <InitialUnknown valueReference="40" dependencies="41 49 50 51 53 59 61 62 63 64 65 66 67 68 69 70 71 72"/>
+    <InitialUnknown valueReference="80"/>
+    <InitialUnknown valueReference="81"/>
+    <InitialUnknown valueReference="82"/>
+    <InitialUnknown valueReference="83"/>
+    <InitialUnknown valueReference="84"/>
+    <InitialUnknown valueReference="85"/>
+    <InitialUnknown valueReference="86"/>
+    <InitialUnknown valueReference="87"/>
+    <InitialUnknown valueReference="88"/>
+    <InitialUnknown valueReference="89"/>
+    <InitialUnknown valueReference="90"/>
+    <InitialUnknown valueReference="91"/>
+    <InitialUnknown valueReference="92"/>
+    <InitialUnknown valueReference="93"/>
+    <InitialUnknown valueReference="94"/>
+    <InitialUnknown valueReference="95"/>
+    <InitialUnknown valueReference="96"/>
+    <InitialUnknown valueReference="97"/>
+    <InitialUnknown valueReference="98"/>
+    <InitialUnknown valueReference="99"/>
+    <InitialUnknown valueReference="100"/>
+    <InitialUnknown valueReference="101"/>
+    <InitialUnknown valueReference="102"/>
+    <InitialUnknown valueReference="103"/>
+    <InitialUnknown valueReference="104"/>
+    <InitialUnknown valueReference="105"/>
+    <InitialUnknown valueReference="106"/>
+    <InitialUnknown valueReference="107"/>
+    <InitialUnknown valueReference="108"/>
+    <InitialUnknown valueReference="109"/>
+    <InitialUnknown valueReference="110"/>
+    <InitialUnknown valueReference="111"/>
+    <InitialUnknown valueReference="112"/>
+    <InitialUnknown valueReference="113"/>
+    <InitialUnknown valueReference="114"/>
+    <InitialUnknown valueReference="115"/>
+    <EventIndicator valueReference="116"/>
+    <EventIndicator valueReference="117"/>
   </ModelStructure>
 </fmiModelDescription>

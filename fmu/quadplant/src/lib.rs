@@ -4,9 +4,11 @@
 
 use fmi_core::fmt::{Num, Time};
 use fmi_core::{Category, Log, Model, ModelError, ModelInfo, Start, Store, Type, Variable};
+use fmi_core::{Continuous, EventUpdate, MeInfo};
 use nalgebra::{Vector3, Vector4};
 use quad_fmu_common::{read_vehicle, variable_table, with_vehicle};
-use quad_plant::sim::{Environment, Sim, SimConfig, SimEvent};
+use quad_plant::sim::me::{self, Inputs, MeState};
+use quad_plant::sim::{Environment, Measurement, Sim, SimConfig, SimEvent};
 use quad_plant::ModelKind;
 use serde::{Deserialize, Serialize};
 
@@ -303,6 +305,55 @@ variable_table! { V, OWN;
     ParasiticDragY = Variable::parameter("parasitic_drag_y", ParasiticDragY, "N.s2/m2", 0.0, "Parasitic drag cy along body y").min(0.0),
     ParasiticDragZ = Variable::parameter("parasitic_drag_z", ParasiticDragZ, "N.s2/m2", 0.0, "Parasitic drag cz along body z").min(0.0),
     MotorTauDown = Variable::parameter("motor_tau_down", MotorTauDown, "s", -1.0, "Motor time constant while braking (negative: motor_tau)"),
+    StateX = L::local("state_x", StateX, "m", "Model Exchange state: position x (world)"),
+    StateY = L::local("state_y", StateY, "m", "Model Exchange state: position y"),
+    StateZ = L::local("state_z", StateZ, "m", "Model Exchange state: altitude z"),
+    StateVx = L::local("state_vx", StateVx, "m/s", "Model Exchange state: velocity x (world)"),
+    StateVy = L::local("state_vy", StateVy, "m/s", "Model Exchange state: velocity y"),
+    StateVz = L::local("state_vz", StateVz, "m/s", "Model Exchange state: velocity z"),
+    StateQw = L::local("state_qw", StateQw, "1", "Model Exchange state: attitude quaternion w (body to world; renormalised at events)"),
+    StateQx = L::local("state_qx", StateQx, "1", "Model Exchange state: attitude quaternion x"),
+    StateQy = L::local("state_qy", StateQy, "1", "Model Exchange state: attitude quaternion y"),
+    StateQz = L::local("state_qz", StateQz, "1", "Model Exchange state: attitude quaternion z"),
+    StateP = L::local("state_p", StateP, "rad/s", "Model Exchange state: body rate p"),
+    StateQ = L::local("state_q", StateQ, "rad/s", "Model Exchange state: body rate q"),
+    StateR = L::local("state_r", StateR, "rad/s", "Model Exchange state: body rate r"),
+    StateFLag1 = L::local("state_F_lag_1", StateFLag1, "N", "Model Exchange state: lagged thrust command of rotor 1 (motor lag)"),
+    StateFLag2 = L::local("state_F_lag_2", StateFLag2, "N", "Model Exchange state: lagged thrust command of rotor 2"),
+    StateFLag3 = L::local("state_F_lag_3", StateFLag3, "N", "Model Exchange state: lagged thrust command of rotor 3"),
+    StateFLag4 = L::local("state_F_lag_4", StateFLag4, "N", "Model Exchange state: lagged thrust command of rotor 4"),
+    StateGust = L::local("state_gust_s", StateGust, "m", "Model Exchange state: distance the gust has travelled past the vehicle"),
+    DerStateX = L::local("der(state_x)", DerStateX, "m/s", "Derivative of state_x (Model Exchange; in Co-Simulation at the last communication point)"),
+    DerStateY = L::local("der(state_y)", DerStateY, "m/s", "Derivative of state_y (Model Exchange; in Co-Simulation at the last communication point)"),
+    DerStateZ = L::local("der(state_z)", DerStateZ, "m/s", "Derivative of state_z (Model Exchange; in Co-Simulation at the last communication point)"),
+    DerStateVx = L::local("der(state_vx)", DerStateVx, "m/s2", "Derivative of state_vx (Model Exchange; in Co-Simulation at the last communication point)"),
+    DerStateVy = L::local("der(state_vy)", DerStateVy, "m/s2", "Derivative of state_vy (Model Exchange; in Co-Simulation at the last communication point)"),
+    DerStateVz = L::local("der(state_vz)", DerStateVz, "m/s2", "Derivative of state_vz (Model Exchange; in Co-Simulation at the last communication point)"),
+    DerStateQw = L::local("der(state_qw)", DerStateQw, "1/s", "Derivative of state_qw (Model Exchange; in Co-Simulation at the last communication point)"),
+    DerStateQx = L::local("der(state_qx)", DerStateQx, "1/s", "Derivative of state_qx (Model Exchange; in Co-Simulation at the last communication point)"),
+    DerStateQy = L::local("der(state_qy)", DerStateQy, "1/s", "Derivative of state_qy (Model Exchange; in Co-Simulation at the last communication point)"),
+    DerStateQz = L::local("der(state_qz)", DerStateQz, "1/s", "Derivative of state_qz (Model Exchange; in Co-Simulation at the last communication point)"),
+    DerStateP = L::local("der(state_p)", DerStateP, "rad/s2", "Derivative of state_p (Model Exchange; in Co-Simulation at the last communication point)"),
+    DerStateQ = L::local("der(state_q)", DerStateQ, "rad/s2", "Derivative of state_q (Model Exchange; in Co-Simulation at the last communication point)"),
+    DerStateR = L::local("der(state_r)", DerStateR, "rad/s2", "Derivative of state_r (Model Exchange; in Co-Simulation at the last communication point)"),
+    DerStateFLag1 = L::local("der(state_F_lag_1)", DerStateFLag1, "N/s", "Derivative of state_F_lag_1 (Model Exchange; in Co-Simulation at the last communication point)"),
+    DerStateFLag2 = L::local("der(state_F_lag_2)", DerStateFLag2, "N/s", "Derivative of state_F_lag_2 (Model Exchange; in Co-Simulation at the last communication point)"),
+    DerStateFLag3 = L::local("der(state_F_lag_3)", DerStateFLag3, "N/s", "Derivative of state_F_lag_3 (Model Exchange; in Co-Simulation at the last communication point)"),
+    DerStateFLag4 = L::local("der(state_F_lag_4)", DerStateFLag4, "N/s", "Derivative of state_F_lag_4 (Model Exchange; in Co-Simulation at the last communication point)"),
+    DerStateGust = L::local("der(state_gust_s)", DerStateGust, "m/s", "Derivative of state_gust_s (Model Exchange; in Co-Simulation at the last communication point)"),
+    EventZ = L::local("event_touchdown", EventZ, "m", "Event indicator: the altitude, a touchdown where it falls through 0 (1 when not in use)"),
+    EventLift = L::local("event_liftoff", EventLift, "N", "Event indicator: on the ground, lift minus weight, a lift-off where it rises through 0 (1 in the air)"),
+    NoisePeriod = Variable::parameter("noise_period", NoisePeriod, "s", 1e-3, "Model Exchange: period of the sensor-noise samples (time events; Co-Simulation draws one per communication point)").min(1e-6),
+}
+
+/// Continuous Real locals (the Model Exchange states, derivatives and event indicators).
+struct L;
+impl L {
+    const fn local(name: &'static str, vr: u32, unit: &'static str, description: &'static str) -> Variable {
+        let mut v = Variable::output(name, vr, unit, description);
+        v.causality = fmi_core::Causality::Local;
+        v
+    }
 }
 
 /// The table: the plant's own variables, then the vehicle (value references from V::COUNT).
@@ -367,6 +418,89 @@ pub struct Plant {
     sim: Option<Sim>,
     /// the start time (for the log only)
     t0: f64,
+    /// What Model Exchange keeps beside the plant (the held noise, the rotors' last speeds).
+    me: MeState,
+}
+
+/// The Model Exchange states, in the order of the state vector (quad_plant::sim::me).
+const STATES: [u32; me::N_STATES] = [
+    V::StateX as u32,
+    V::StateY as u32,
+    V::StateZ as u32,
+    V::StateVx as u32,
+    V::StateVy as u32,
+    V::StateVz as u32,
+    V::StateQw as u32,
+    V::StateQx as u32,
+    V::StateQy as u32,
+    V::StateQz as u32,
+    V::StateP as u32,
+    V::StateQ as u32,
+    V::StateR as u32,
+    V::StateFLag1 as u32,
+    V::StateFLag2 as u32,
+    V::StateFLag3 as u32,
+    V::StateFLag4 as u32,
+    V::StateGust as u32,
+];
+const DERIVATIVES: [u32; me::N_STATES] = [
+    V::DerStateX as u32,
+    V::DerStateY as u32,
+    V::DerStateZ as u32,
+    V::DerStateVx as u32,
+    V::DerStateVy as u32,
+    V::DerStateVz as u32,
+    V::DerStateQw as u32,
+    V::DerStateQx as u32,
+    V::DerStateQy as u32,
+    V::DerStateQz as u32,
+    V::DerStateP as u32,
+    V::DerStateQ as u32,
+    V::DerStateR as u32,
+    V::DerStateFLag1 as u32,
+    V::DerStateFLag2 as u32,
+    V::DerStateFLag3 as u32,
+    V::DerStateFLag4 as u32,
+    V::DerStateGust as u32,
+];
+const INDICATORS: [u32; me::N_INDICATORS] = [V::EventZ as u32, V::EventLift as u32];
+
+static ME_INFO: MeInfo = MeInfo {
+    states: &STATES,
+    derivatives: &DERIVATIVES,
+    event_indicators: &INDICATORS,
+    needs_completed_integrator_step: true,
+};
+
+fn inputs(io: &Store) -> Inputs {
+    Inputs {
+        cmd: vec4(io, [V::FCmd1, V::FCmd2, V::FCmd3, V::FCmd4]),
+        loss: vec4(io, [V::Loss1, V::Loss2, V::Loss3, V::Loss4]),
+        offset: vec4(io, [V::FOffset1, V::FOffset2, V::FOffset3, V::FOffset4]),
+        wind: Vector3::new(io.real(V::WindX), io.real(V::WindY), io.real(V::WindZ)),
+    }
+}
+
+/// One log line per plant event, times to the millisecond.
+fn log_event(log: &mut Log, f: &str, t0: f64, ev: SimEvent) {
+    match ev {
+        SimEvent::FaultActive { rotor, loss, at } => log.info(
+            LOG_PLANT,
+            format_args!(
+                "{f}: scheduled fault: rotor {rotor} loses {}% of its thrust from t = {}",
+                Num((100.0 * loss).round()),
+                Time(t0 + at)
+            ),
+        ),
+        SimEvent::Touchdown { speed, crashed: true, at } => log.warning(format_args!(
+            "{f}: the vehicle crashed at t = {} (touchdown at {} m/s)",
+            Time(t0 + at),
+            Num(speed)
+        )),
+        SimEvent::Touchdown { speed, at, .. } => {
+            log.info(LOG_PLANT, format_args!("{f}: touchdown at t = {} at {} m/s", Time(t0 + at), Num(speed)))
+        }
+    }
 }
 
 fn vec4(io: &Store, v: [V; 4]) -> Vector4<f64> {
@@ -403,6 +537,41 @@ impl Plant {
     fn write_outputs(&mut self, io: &mut Store) {
         let Some(sim) = self.sim.as_mut() else { return };
         let m = sim.measure();
+        write_measurement(io, &m);
+        write_states(sim, &self.me, io);
+    }
+}
+
+/// The states and their derivatives (with the inputs now) into their variables; nothing for the
+/// paper's model, which has no Model Exchange states.
+fn write_states(sim: &Sim, me: &MeState, io: &mut Store) {
+    if !sim.me_rigid() {
+        return;
+    }
+    let (mut x, mut dx) = ([0.0; me::N_STATES], [0.0; me::N_STATES]);
+    sim.me_states(&mut x);
+    sim.me_derivatives(me, &inputs(io), sim.elapsed, &mut dx);
+    // Absurd inputs (1e308 N) may overflow the derivatives: they keep their last values then
+    // (GetDerivatives reports it; no variable ever holds an inf).
+    let finite = dx.iter().all(|d| d.is_finite());
+    for k in 0..me::N_STATES {
+        io.reals[STATES[k] as usize] = x[k];
+        if finite {
+            io.reals[DERIVATIVES[k] as usize] = dx[k];
+        }
+    }
+    let mut z = [0.0; me::N_INDICATORS];
+    sim.me_indicators(&inputs(io), &mut z);
+    for k in 0..me::N_INDICATORS {
+        if z[k].is_finite() {
+            io.reals[INDICATORS[k] as usize] = z[k];
+        }
+    }
+}
+
+/// The outputs of a measurement.
+fn write_measurement(io: &mut Store, m: &Measurement) {
+    {
         let groups = [
             ([V::X, V::Y, V::Z], m.pos),
             ([V::XDot, V::YDot, V::ZDot], m.vel),
@@ -436,12 +605,13 @@ impl Model for Plant {
         &VARIABLES
     }
     fn new() -> Self {
-        Plant { sim: None, t0: 0.0 }
+        Plant { sim: None, t0: 0.0, me: MeState::default() }
     }
 
     fn initialize(&mut self, io: &mut Store, t: f64, _log: &mut Log) -> Result<(), ModelError> {
         self.sim = Some(Sim::with_environment(&config(io, t), &environment(io, t))?);
         self.t0 = t;
+        self.me = MeState::new(io.real(V::NoisePeriod));
         self.write_outputs(io);
         Ok(())
     }
@@ -455,25 +625,7 @@ impl Model for Plant {
         let sim = self.sim.as_mut().ok_or("the plant was not initialized")?;
         sim.set_wind_input(wind);
         let f = log.call();
-        // One line per event, times to the millisecond.
-        let stepped = sim.advance(&cmd, &loss, &offset, h, |ev| match ev {
-            SimEvent::FaultActive { rotor, loss, at } => log.info(
-                LOG_PLANT,
-                format_args!(
-                    "{f}: scheduled fault: rotor {rotor} loses {}% of its thrust from t = {}",
-                    Num((100.0 * loss).round()),
-                    Time(t0 + at)
-                ),
-            ),
-            SimEvent::Touchdown { speed, crashed: true, at } => log.warning(format_args!(
-                "{f}: the vehicle crashed at t = {} (touchdown at {} m/s)",
-                Time(t0 + at),
-                Num(speed)
-            )),
-            SimEvent::Touchdown { speed, at, .. } => {
-                log.info(LOG_PLANT, format_args!("{f}: touchdown at t = {} at {} m/s", Time(t0 + at), Num(speed)))
-            }
-        });
+        let stepped = sim.advance(&cmd, &loss, &offset, h, |ev| log_event(log, f, t0, ev));
         if let Err(e) = stepped {
             // Never a NaN or Inf on an output: the outputs keep their last values.
             return Err(format!(
@@ -494,13 +646,81 @@ impl Model for Plant {
         if !self.t0.is_finite() {
             return Err(format!("the start time {} is not finite", Num(self.t0)).into());
         }
+        self.me.check()?;
         match &self.sim {
             Some(s) => s.check().map_err(ModelError::from),
             None => Ok(()),
         }
     }
+
+    fn model_exchange() -> Option<&'static MeInfo> {
+        Some(&ME_INFO)
+    }
+
+    fn continuous(&mut self) -> Option<&mut dyn Continuous> {
+        Some(self)
+    }
+}
+
+impl Plant {
+    fn sim_mut(&mut self) -> Result<&mut Sim, ModelError> {
+        self.sim.as_mut().ok_or_else(|| ModelError::from("the plant was not initialized"))
+    }
+}
+
+/// Model Exchange: the importer's solver integrates the plant's states (quad_plant::sim::me).
+impl Continuous for Plant {
+    fn states(&self, x: &mut [f64]) {
+        match &self.sim {
+            Some(s) => s.me_states(x),
+            None => x.fill(0.0),
+        }
+    }
+    fn set_states(&mut self, x: &[f64]) {
+        if let Some(s) = self.sim.as_mut() {
+            s.me_set_states(x);
+        }
+    }
+    fn derivatives(&mut self, io: &Store, t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
+        let t0 = self.t0;
+        let sim = self.sim.as_ref().ok_or("the plant was not initialized")?;
+        sim.me_derivatives(&self.me, &inputs(io), t - t0, dx);
+        Ok(())
+    }
+    fn event_indicators(&mut self, io: &Store, _t: f64, z: &mut [f64]) -> Result<(), ModelError> {
+        self.sim_mut()?.me_indicators(&inputs(io), z);
+        Ok(())
+    }
+    fn refresh(&mut self, io: &mut Store, t: f64) -> Result<(), ModelError> {
+        let t0 = self.t0;
+        let Some(sim) = self.sim.as_mut() else { return Ok(()) };
+        sim.elapsed = t - t0;
+        let m = sim.me_measure(&self.me, &inputs(io));
+        write_measurement(io, &m);
+        write_states(sim, &self.me, io);
+        Ok(())
+    }
+    fn update_discrete(&mut self, io: &mut Store, t: f64, log: &mut Log) -> Result<EventUpdate, ModelError> {
+        let t0 = self.t0;
+        let f = log.call();
+        let sim = self.sim.as_mut().ok_or("the plant was not initialized")?;
+        let u = sim
+            .me_update(&mut self.me, &inputs(io), t - t0, |ev| log_event(log, f, t0, ev))
+            .map_err(|e| format!("{e} at t = {}", Time(t)))?;
+        Ok(EventUpdate {
+            states_changed: u.states_changed,
+            next_event_time: u.next_event.map(|e| e + t0),
+            ..Default::default()
+        })
+    }
+    fn completed_integrator_step(&mut self, _io: &mut Store, t: f64) -> Result<bool, ModelError> {
+        let t0 = self.t0;
+        self.sim_mut()?.me_completed_step(t - t0);
+        Ok(false)
+    }
 }
 
 fmi2_cs::export_fmu!(Plant);
+fmi2_cs::export_fmu_me!(Plant);
 // The FMI 3.0 interface of the same model: fmi3* symbols in the same library.
 fmi3_cs::export_fmu3!(Plant);

@@ -1,0 +1,155 @@
+//! The plant's Model Exchange calls perform no heap allocation: a counting global allocator over
+//! 10,000 explicit Euler steps through the C-level functions the fmi2 symbols call (SetTime,
+//! SetContinuousStates, GetDerivatives, GetEventIndicators, CompletedIntegratorStep, the
+//! setters and getters), with an event update at every millisecond (the time events of the
+//! noise samples, the scheduled fault logged from inside it with every category on, the motor
+//! lag, a gust and a wind input set before every step).
+
+use quad_testkit::{allocations, Counting};
+use std::ffi::CString;
+
+use fmi2_cs::ffi as api;
+use fmi2_cs::{sys, Model};
+use quadplant::Plant;
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn vr(name: &str) -> u32 {
+    Plant::variables().iter().find(|v| v.name == name).unwrap().vr
+}
+
+const OK: sys::fmi2Status = sys::fmi2Status_fmi2OK;
+const NX: usize = 18;
+
+fn event_update(c: sys::fmi2Component) -> sys::fmi2EventInfo {
+    let mut info = sys::fmi2EventInfo {
+        newDiscreteStatesNeeded: 1,
+        terminateSimulation: 0,
+        nominalsOfContinuousStatesChanged: 0,
+        valuesOfContinuousStatesChanged: 0,
+        nextEventTimeDefined: 0,
+        nextEventTime: 0.0,
+    };
+    while info.newDiscreteStatesNeeded != 0 {
+        assert_eq!(unsafe { api::new_discrete_states::<Plant>(c, &mut info) }, OK);
+    }
+    info
+}
+
+#[test]
+fn no_allocation_in_the_model_exchange_calls() {
+    let cb = sys::fmi2CallbackFunctions {
+        logger: Some(fmi_sys::fmi2::logger::callback_logger_handler),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    };
+    let (n, g) = (CString::new("plant").unwrap(), CString::new(fmi2_cs::guid_of::<Plant>()).unwrap());
+    let c = unsafe {
+        api::instantiate::<Plant>(n.as_ptr(), sys::fmi2Type_fmi2ModelExchange, g.as_ptr(), std::ptr::null(), &cb, 0, 1)
+    };
+    assert!(!c.is_null());
+    let set = |name: &str, x: f64| assert_eq!(unsafe { api::set_real::<Plant>(c, &vr(name), 1, &x) }, OK, "{name}");
+    unsafe {
+        assert_eq!(api::setup_experiment::<Plant>(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(api::enter_initialization_mode::<Plant>(c), OK);
+        assert_eq!(api::set_debug_logging::<Plant>(c, 1, 0, std::ptr::null()), OK);
+    }
+    let params = [
+        ("z0", 1.0),
+        ("noise_pos", 1e-3),
+        ("fault_time", 5.0),
+        ("wind_speed", 5.0),
+        ("gust_amplitude", 3.0),
+        ("gust_start", 2.0),
+        ("rotor_drag_x", 0.29),
+        ("motor_tau", 0.0125),
+        ("motor_tau_down", 0.025),
+    ];
+    for (name, x) in params {
+        set(name, x);
+    }
+    assert_eq!(unsafe { api::set_integer::<Plant>(c, &vr("fault_rotor"), 1, &2) }, OK);
+    assert_eq!(unsafe { api::exit_initialization_mode::<Plant>(c) }, OK);
+    let mut next = event_update(c);
+    assert_eq!(unsafe { api::enter_continuous_time_mode::<Plant>(c) }, OK);
+    let cmds = ["F_cmd_1", "F_cmd_2", "F_cmd_3", "F_cmd_4"].map(vr);
+    let winds = ["wind_x", "wind_y", "wind_z"].map(vr);
+    let outs = ["x", "y", "z", "phi", "psi", "F_2", "wind_at_x", "airspeed"].map(vr);
+    let (f, mut o) = ([1.594; 4], [0.0; 8]);
+    let (mut x, mut dx, mut z) = ([0.0; NX], [0.0; NX], [0.0; 2]);
+    let (mut enter, mut term) = (0, 0);
+    let h = 1e-4;
+    let mut t = 0.0;
+    let mut events = 0;
+    let before = allocations();
+    for k in 0..10_000 {
+        unsafe {
+            let w = [0.5 * (k as f64 * h).sin(), 0.25, -0.1];
+            assert_eq!(api::set_real::<Plant>(c, cmds.as_ptr(), 4, f.as_ptr()), OK);
+            assert_eq!(api::set_real::<Plant>(c, winds.as_ptr(), 3, w.as_ptr()), OK);
+            assert_eq!(api::get_continuous_states::<Plant>(c, x.as_mut_ptr(), NX), OK);
+            assert_eq!(api::get_derivatives::<Plant>(c, dx.as_mut_ptr(), NX), OK);
+            for i in 0..NX {
+                x[i] += h * dx[i];
+            }
+            t = (k + 1) as f64 * h;
+            assert_eq!(api::set_time::<Plant>(c, t), OK);
+            assert_eq!(api::set_continuous_states::<Plant>(c, x.as_ptr(), NX), OK);
+            assert_eq!(api::get_event_indicators::<Plant>(c, z.as_mut_ptr(), 2), OK);
+            assert_eq!(api::completed_integrator_step::<Plant>(c, 1, &mut enter, &mut term), OK);
+            assert_eq!(api::get_real::<Plant>(c, outs.as_ptr(), 8, o.as_mut_ptr()), OK);
+            if next.nextEventTimeDefined != 0 && t >= next.nextEventTime - 1e-12 {
+                assert_eq!(api::enter_event_mode::<Plant>(c), OK);
+                next = event_update(c);
+                assert_eq!(api::enter_continuous_time_mode::<Plant>(c), OK);
+                events += 1;
+            }
+        }
+    }
+    let n = allocations() - before;
+    assert!((t - 1.0).abs() < 1e-9);
+    assert!(events >= 999, "{events} events (the noise samples every millisecond)");
+    assert!((o[2] - 1.0).abs() < 0.2, "hovering near z = 1: {}", o[2]);
+    assert_eq!(n, 0, "{n} heap allocations in 10,000 Model Exchange steps");
+    unsafe { api::free_instance::<Plant>(c) };
+}
+
+/// The fault's time event acts at fault_time and logs from inside the event update without
+/// allocating.
+#[test]
+fn the_fault_time_event_allocates_nothing() {
+    let cb = sys::fmi2CallbackFunctions {
+        logger: Some(fmi_sys::fmi2::logger::callback_logger_handler),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    };
+    let (n, g) = (CString::new("plant").unwrap(), CString::new(fmi2_cs::guid_of::<Plant>()).unwrap());
+    let c = unsafe {
+        api::instantiate::<Plant>(n.as_ptr(), sys::fmi2Type_fmi2ModelExchange, g.as_ptr(), std::ptr::null(), &cb, 0, 1)
+    };
+    unsafe {
+        assert_eq!(api::setup_experiment::<Plant>(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(api::enter_initialization_mode::<Plant>(c), OK);
+        assert_eq!(api::set_debug_logging::<Plant>(c, 1, 0, std::ptr::null()), OK);
+        assert_eq!(api::set_real::<Plant>(c, &vr("fault_time"), 1, &0.5), OK);
+        assert_eq!(api::set_integer::<Plant>(c, &vr("fault_rotor"), 1, &2), OK);
+        assert_eq!(api::exit_initialization_mode::<Plant>(c), OK);
+    }
+    let info = event_update(c);
+    assert!(info.nextEventTimeDefined != 0 && info.nextEventTime == 0.5);
+    unsafe {
+        assert_eq!(api::enter_continuous_time_mode::<Plant>(c), OK);
+        assert_eq!(api::set_time::<Plant>(c, 0.5), OK);
+        assert_eq!(api::enter_event_mode::<Plant>(c), OK);
+    }
+    let before = allocations();
+    let info = event_update(c);
+    assert_eq!(allocations() - before, 0);
+    assert_eq!(info.nextEventTimeDefined, 0, "no event after the fault");
+    unsafe { api::free_instance::<Plant>(c) };
+}

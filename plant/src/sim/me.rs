@@ -1,0 +1,416 @@
+//! The plant for Model Exchange: the continuous right-hand side of the rigid body (model 2) for
+//! the importer's solver, the event indicators of the ground, and the event update (touchdown
+//! and crash, lift-off, the scheduled fault, the gust's start, the noise samples, the rotors'
+//! reaction to instantaneous speed changes). docs/model_exchange.md describes the choices.
+//!
+//! The state vector ([`N_STATES`]): position, velocity (world), the attitude quaternion
+//! (w, x, y, z, body to world), the body rates p, q, r, the four lagged rotor commands of the
+//! motor lag, and the distance the gust has travelled past the vehicle. The quaternion is not
+//! renormalised by the solver: the right-hand side uses it normalised, pulls its norm back to 1
+//! (a first-order term, rate [`NORM_GAIN`]), and every event update renormalises it (the states
+//! then change: valuesOfContinuousStatesChanged).
+//!
+//! The same [`Sim`] is advanced as in Co-Simulation, only by the importer's solver: its
+//! dynamics, rotors, ground, fault and wind hold the states, and `elapsed` is the time since
+//! the start. What Model Exchange keeps beside it is in [`MeState`].
+
+use nalgebra::{SVector, Vector3, Vector4};
+use rand_distr::{Distribution, StandardNormal};
+use serde::{Deserialize, Serialize};
+
+use super::{Measurement, Sim, SimEvent};
+use crate::{unwrap_near, Dynamics, CRASH_TILT};
+use quad_model::dynamics::rigid_body_rhs_in_air;
+use quad_model::mixer::wrench;
+
+/// The number of continuous states.
+pub const N_STATES: usize = 18;
+/// The event indicators: altitude z (touchdown), lift minus weight (lift-off from the ground).
+pub const N_INDICATORS: usize = 2;
+/// The rate [1/s] at which the right-hand side pulls the quaternion's norm back to 1.
+pub const NORM_GAIN: f64 = 1.0;
+/// The tolerance of a time event [s] (a fraction of any sub-step).
+const EVENT_TOL: f64 = 1e-9;
+
+/// The inputs the right-hand side reads (held by the importer between its calls).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Inputs {
+    pub cmd: Vector4<f64>,
+    pub loss: Vector4<f64>,
+    pub offset: Vector4<f64>,
+    pub wind: Vector3<f64>,
+}
+
+/// What Model Exchange keeps beside the [`Sim`].
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct MeState {
+    /// The first event update has run (the configuration is checked there).
+    started: bool,
+    /// The lagged commands the rotors spun at at the last event, for those without a lag: a
+    /// change of their speed is a jump, whose reaction on the body acts at the next event.
+    spun: [f64; 4],
+    /// The held noise sample added to the outputs: position, velocity, Euler angles, Euler
+    /// rates, body rates.
+    noise: [f64; 15],
+    /// The time of the next noise sample, since the start [s].
+    next_sample: f64,
+    /// The sample period of the noise [s].
+    period: f64,
+    /// The reaction torque about body z of the last speed jump of the rotors without a lag
+    /// [N m], acting until `reaction_until` (since the start [s]).
+    reaction: f64,
+    reaction_until: f64,
+}
+
+impl MeState {
+    pub fn new(noise_period: f64) -> Self {
+        MeState { period: noise_period, ..Default::default() }
+    }
+    /// Why the state cannot be continued from (a forged one), if it cannot.
+    pub fn check(&self) -> Result<(), String> {
+        let times = [self.next_sample, self.period, self.reaction, self.reaction_until];
+        let mut all = self.spun.iter().chain(self.noise.iter()).chain(times.iter());
+        if all.any(|x| !x.is_finite()) || self.period <= 0.0 {
+            return Err("the Model Exchange state is not finite (or the noise period is not positive)".into());
+        }
+        Ok(())
+    }
+}
+
+/// What an event update decided.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Update {
+    pub states_changed: bool,
+    /// The next time event, since the start [s].
+    pub next_event: Option<f64>,
+}
+
+fn rigid(d: &Dynamics) -> Option<&SVector<f64, 13>> {
+    match d {
+        Dynamics::RigidBody(x, _) => Some(x),
+        Dynamics::Paper(_) => None,
+    }
+}
+
+impl Sim {
+    /// Why this plant cannot be integrated by an importer, if it cannot: the paper's model
+    /// (Euler angles, eq. 1) and the Dryden turbulence (a sampled process) are Co-Simulation
+    /// only.
+    pub fn me_supported(&self) -> Result<(), String> {
+        if rigid(&self.quad.dyn_).is_none() {
+            return Err("model = 1 (the paper's eq. 1) is Co-Simulation only: Model Exchange integrates the rigid \
+                body (model = 2)"
+                .into());
+        }
+        if self.wind.is_turbulent() {
+            return Err("turbulence_w20 > 0: the Dryden turbulence is a sampled process of the Co-Simulation \
+                interface only (Model Exchange has the mean wind, shear, the gust and drag)"
+                .into());
+        }
+        Ok(())
+    }
+
+    /// The state vector into `x` (N_STATES long).
+    pub fn me_states(&self, x: &mut [f64]) {
+        if let Some(s) = rigid(&self.quad.dyn_) {
+            x[..13].copy_from_slice(s.as_slice());
+        }
+        x[13..17].copy_from_slice(self.quad.rotors.lagged.as_slice());
+        x[17] = self.wind.gust_distance();
+    }
+
+    /// Sets the state vector (N_STATES long, finite).
+    pub fn me_set_states(&mut self, x: &[f64]) {
+        if let Dynamics::RigidBody(s, _) = &mut self.quad.dyn_ {
+            s.as_mut_slice().copy_from_slice(&x[..13]);
+        }
+        self.quad.rotors.lagged = Vector4::from_column_slice(&x[13..17]);
+        self.wind.set_gust_distance(x[17]);
+    }
+
+    /// The losses in force: the inputs' and the scheduled fault's once it acts.
+    fn me_loss(&self, loss_in: &Vector4<f64>) -> Vector4<f64> {
+        let mut loss = *loss_in;
+        let (rotor, _, l_fault) = self.fault;
+        if rotor > 0 && self.fault_active {
+            loss[rotor - 1] = 1.0 - (1.0 - loss[rotor - 1]) * (1.0 - l_fault);
+        }
+        loss
+    }
+
+    /// The time constant each rotor's lag follows now (0: none, its speed follows the command).
+    fn me_tau(&self, cmd: &Vector4<f64>) -> Vector4<f64> {
+        let r = &self.quad.rotors;
+        Vector4::from_fn(|i, _| if cmd[i] < r.lagged[i] { r.tau_down } else { r.tau })
+    }
+
+    /// The lagged commands in effect: the lag's state, or the command itself without a lag.
+    fn me_effective(&self, cmd: &Vector4<f64>) -> Vector4<f64> {
+        let tau = self.me_tau(cmd);
+        Vector4::from_fn(|i, _| if tau[i] > 0.0 { self.quad.rotors.lagged[i] } else { cmd[i] })
+    }
+
+    /// The thrusts produced now.
+    pub fn me_thrust(&self, u: &Inputs) -> Vector4<f64> {
+        if self.quad.ground.crashed {
+            return Vector4::zeros();
+        }
+        self.quad.rotors.thrust(&self.me_effective(&u.cmd), &self.me_loss(&u.loss), &u.offset)
+    }
+
+    /// At rest on the ground: not lifting off (as Quad::substep decides it).
+    fn me_resting(&self, f: &Vector4<f64>, z: f64) -> bool {
+        let g = &self.quad.ground;
+        let v = &self.quad.vehicle;
+        g.crashed || (g.enabled && g.on_ground && z <= 0.0 && f.sum() * self.quad.dyn_.thrust_axis()[2] <= v.m * v.g)
+    }
+
+    /// The derivatives at `elapsed` (time since the start) into `dx` (N_STATES long).
+    pub fn me_derivatives(&self, me: &MeState, u: &Inputs, elapsed: f64, dx: &mut [f64]) {
+        dx.fill(0.0);
+        if self.quad.ground.crashed {
+            return;
+        }
+        let cmd = u.cmd;
+        let tau = self.me_tau(&cmd);
+        let lagged = self.quad.rotors.lagged;
+        let dlag = Vector4::from_fn(|i, _| if tau[i] > 0.0 { (cmd[i] - lagged[i]) / tau[i] } else { 0.0 });
+        dx[13..17].copy_from_slice(dlag.as_slice());
+        let Some(s) = rigid(&self.quad.dyn_).copied() else { return };
+        let f = self.me_thrust(u);
+        if self.me_resting(&f, s[2]) {
+            return;
+        }
+        let v = self.quad.vehicle;
+        let mut w = wrench(&v, &f);
+        if self.quad.rotors.reaction {
+            // The reaction on the body of the lagged rotors' acceleration, -J_m dOmega/dt (the
+            // rotors without a lag change speed at events: me_update).
+            let loss = self.me_loss(&u.loss);
+            let mut d_omega = 0.0;
+            for i in 0..4 {
+                let raw = (1.0 - loss[i]) * self.me_effective(&cmd)[i] - u.offset[i];
+                let clamped = self.quad.rotors.limits && !(0.0..=self.quad.rotors.f_max).contains(&raw);
+                if tau[i] > 0.0 && !clamped && f[i].abs() > 1e-12 {
+                    let sign = if i == 1 || i == 3 { 1.0 } else { -1.0 };
+                    d_omega += sign * (1.0 - loss[i]) * dlag[i] / (2.0 * (v.b * f[i].abs()).sqrt());
+                }
+            }
+            w[3] -= v.j_m * d_omega;
+            if elapsed < me.reaction_until - EVENT_TOL {
+                w[3] += me.reaction;
+            }
+        }
+        let wind = self.wind.at_with(&Vector3::new(s[0], s[1], s[2]), &u.wind);
+        let d = rigid_body_rhs_in_air(&v, &self.quad.aero, &wind, &w, v.omega_r(&f), &s);
+        dx[..13].copy_from_slice(d.as_slice());
+        // Pull the quaternion's norm back to 1 (the solver does not keep it).
+        let n2 = s[6] * s[6] + s[7] * s[7] + s[8] * s[8] + s[9] * s[9];
+        for i in 6..10 {
+            dx[i] -= NORM_GAIN * (n2 - 1.0) * s[i];
+        }
+        if self.wind.is_gusty() && elapsed >= self.wind.gust_start() - EVENT_TOL {
+            let (pos, vel) = (self.quad.dyn_.pos(), self.quad.dyn_.vel());
+            dx[17] = self.wind.advection_speed(&pos, &vel);
+        }
+    }
+
+    /// The event indicators into `z` (N_INDICATORS long): the altitude (a touchdown where it
+    /// falls through 0), and on the ground the lift minus the weight (a lift-off where it rises
+    /// through 0; 1 N in the air).
+    pub fn me_indicators(&self, u: &Inputs, z: &mut [f64]) {
+        let pos = self.quad.dyn_.pos();
+        let g = &self.quad.ground;
+        z[0] = if g.enabled && !g.crashed { pos[2] } else { 1.0 };
+        z[1] = if g.enabled && g.on_ground && !g.crashed {
+            let v = &self.quad.vehicle;
+            self.me_thrust(u).sum() * self.quad.dyn_.thrust_axis()[2] - v.m * v.g
+        } else {
+            1.0
+        };
+    }
+
+    /// The event update at `elapsed` (time since the start): time events (fault, gust start,
+    /// noise samples), state events (touchdown and crash, lift-off), and what the inputs set
+    /// since the last event change (the rotors without a lag jump to their commands, and their
+    /// reaction on the body's yaw rate acts as in Co-Simulation).
+    pub fn me_update(
+        &mut self,
+        me: &mut MeState,
+        u: &Inputs,
+        elapsed: f64,
+        mut on_event: impl FnMut(SimEvent),
+    ) -> Result<Update, String> {
+        self.me_supported()?;
+        let mut out = Update::default();
+        self.elapsed = elapsed;
+        self.wind.input = u.wind;
+        if !me.started {
+            me.started = true;
+            me.spun = self.me_effective(&u.cmd).into();
+            me.next_sample = 0.0;
+        }
+        let (rotor, t_fault, l_fault) = self.fault;
+        if rotor > 0 && !self.fault_active && elapsed >= t_fault - EVENT_TOL {
+            self.fault_active = true;
+            on_event(SimEvent::FaultActive { rotor, loss: l_fault, at: elapsed });
+        }
+        out.states_changed |= self.me_ground(u, elapsed, &mut on_event);
+        out.states_changed |= self.me_spin(me, u, elapsed);
+        if self.noise.iter().any(|s| *s > 0.0) && elapsed >= me.next_sample - EVENT_TOL {
+            self.me_draw(me);
+            while me.next_sample <= elapsed + EVENT_TOL {
+                me.next_sample += me.period;
+            }
+        }
+        out.states_changed |= self.me_normalise();
+        let mut next = f64::INFINITY;
+        if rotor > 0 && !self.fault_active {
+            next = next.min(t_fault);
+        }
+        if self.wind.is_gusty() && elapsed < self.wind.gust_start() - EVENT_TOL {
+            next = next.min(self.wind.gust_start());
+        }
+        if self.noise.iter().any(|s| *s > 0.0) {
+            next = next.min(me.next_sample);
+        }
+        if elapsed < me.reaction_until - EVENT_TOL {
+            next = next.min(me.reaction_until);
+        }
+        out.next_event = next.is_finite().then_some(next.max(elapsed));
+        self.check()?;
+        Ok(out)
+    }
+
+    /// Lift-off and touchdown; true if the states changed.
+    fn me_ground(&mut self, u: &Inputs, elapsed: f64, on_event: &mut impl FnMut(SimEvent)) -> bool {
+        if !self.quad.ground.enabled || self.quad.ground.crashed {
+            return false;
+        }
+        let f = self.me_thrust(u);
+        let (z, vz) = (self.quad.dyn_.pos()[2], self.quad.dyn_.vel()[2]);
+        if self.quad.ground.on_ground {
+            if !self.me_resting(&f, z) {
+                self.quad.ground.on_ground = false;
+            }
+            return false;
+        }
+        // A root of z located by the solver may lie a tolerance above 0.
+        if z < 0.0 || (z <= 1e-9 && vz < 0.0) {
+            let speed = (-vz).max(0.0);
+            let tilt = self.quad.dyn_.thrust_axis()[2].clamp(-1.0, 1.0).acos();
+            let crashed = speed > self.quad.ground.crash_speed || tilt > CRASH_TILT;
+            self.quad.dyn_.land();
+            let g = &mut self.quad.ground;
+            g.on_ground = true;
+            g.impact_speed = speed;
+            g.crashed |= crashed;
+            if g.crashed {
+                self.quad.rotors.produced = Vector4::zeros();
+            }
+            on_event(SimEvent::Touchdown { speed, crashed, at: elapsed });
+            return true;
+        }
+        false
+    }
+
+    /// The rotors without a lag jump to their commands; in the air, the change of their speed
+    /// reacts on the body about z as in Co-Simulation (Quad::substep): -J_m dOmega (with the
+    /// losses now) spread over one sub-step of MAX_SUBSTEP from the event; true if the states
+    /// changed.
+    fn me_spin(&mut self, me: &mut MeState, u: &Inputs, elapsed: f64) -> bool {
+        let tau = self.me_tau(&u.cmd);
+        let eff = self.me_effective(&u.cmd);
+        let before = Vector4::from_fn(|i, _| if tau[i] > 0.0 { eff[i] } else { me.spun[i] });
+        let mut changed = false;
+        for i in 0..4 {
+            if tau[i] <= 0.0 && self.quad.rotors.lagged[i] != u.cmd[i] {
+                self.quad.rotors.lagged[i] = u.cmd[i];
+                changed = true;
+            }
+        }
+        me.spun = eff.into();
+        let g = self.quad.ground;
+        if !self.quad.rotors.reaction || g.crashed || (g.enabled && g.on_ground) || before == eff {
+            return changed;
+        }
+        let v = self.quad.vehicle;
+        let loss = self.me_loss(&u.loss);
+        let r = &self.quad.rotors;
+        let d = v.omega_r(&r.thrust(&eff, &loss, &u.offset)) - v.omega_r(&r.thrust(&before, &loss, &u.offset));
+        let left = if elapsed < me.reaction_until { me.reaction * (me.reaction_until - elapsed) } else { 0.0 };
+        me.reaction = (left - v.j_m * d) / super::MAX_SUBSTEP;
+        me.reaction_until = elapsed + super::MAX_SUBSTEP;
+        changed
+    }
+
+    /// Renormalises the quaternion and follows the continuous yaw; true if the states changed.
+    fn me_normalise(&mut self) -> bool {
+        let Dynamics::RigidBody(s, psi_c) = &mut self.quad.dyn_ else { return false };
+        let n = (s[6] * s[6] + s[7] * s[7] + s[8] * s[8] + s[9] * s[9]).sqrt();
+        let changed = n != 1.0;
+        for i in 6..10 {
+            s[i] /= n;
+        }
+        let q = nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(s[6], s[7], s[8], s[9]));
+        *psi_c = unwrap_near(q.euler_angles().2, *psi_c);
+        changed
+    }
+
+    /// After a solver step: follows the continuous yaw (no state changes).
+    pub fn me_completed_step(&mut self, elapsed: f64) {
+        self.elapsed = elapsed;
+        if let Dynamics::RigidBody(s, psi_c) = &mut self.quad.dyn_ {
+            let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(s[6], s[7], s[8], s[9]));
+            *psi_c = unwrap_near(q.euler_angles().2, *psi_c);
+        }
+    }
+
+    /// A noise sample, in the order of the outputs (as Sim::measure draws them).
+    fn me_draw(&mut self, me: &mut MeState) {
+        let [na, nr, np, nv] = self.noise;
+        let sigma = [np, nv, na, nr, nr];
+        for k in 0..15 {
+            let s = sigma[k / 3];
+            me.noise[k] = if s > 0.0 {
+                let n: f64 = StandardNormal.sample(&mut self.rng);
+                s * n
+            } else {
+                0.0
+            };
+        }
+    }
+
+    /// What the sensors report now: the states' outputs plus the held noise sample.
+    pub fn me_measure(&mut self, me: &MeState, u: &Inputs) -> Measurement {
+        let mut o = self.quad.dyn_.outputs();
+        self.wind.input = u.wind;
+        let wind = self.wind_at_vehicle();
+        let airspeed = (o.vel - wind).norm();
+        for (k, x) in
+            [&mut o.pos, &mut o.vel, &mut o.euler, &mut o.euler_rates, &mut o.body_rates].into_iter().enumerate()
+        {
+            for j in 0..3 {
+                x[j] += me.noise[3 * k + j];
+            }
+        }
+        let produced = self.me_thrust(u);
+        self.quad.rotors.produced = produced;
+        Measurement {
+            pos: o.pos,
+            vel: o.vel,
+            euler: o.euler,
+            euler_rates: o.euler_rates,
+            body_rates: o.body_rates,
+            produced,
+            ground: self.quad.ground,
+            wind,
+            airspeed,
+        }
+    }
+
+    /// Whether the plant integrates the rigid body (the states exist).
+    pub fn me_rigid(&self) -> bool {
+        rigid(&self.quad.dyn_).is_some()
+    }
+}
