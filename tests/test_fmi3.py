@@ -407,7 +407,7 @@ def test_fmi3_fmu_layout():
                     assert z.read(f"binaries/x86_64-windows/{name}.dll") == z2.read(f"binaries/win64/{name}.dll")
         md = read_model_description(str(fmu3_path(name)))
         assert md.fmiVersion == "3.0" and md.guid == read_model_description(str(fmu2_path(name))).guid
-        # One library, both standards: the 34 fmi2 and all 75 fmi3 functions of the headers.
+        # One library, both standards: the 34 fmi2 (Co-Simulation) and all 75 fmi3 functions.
         d = extract(fmu3_path(name))
         try:
             out = subprocess.run(["nm", "-D", "--defined-only", f"{d}/binaries/x86_64-linux/{name}.so"],
@@ -415,4 +415,6 @@ def test_fmi3_fmu_layout():
         finally:
             shutil.rmtree(d, ignore_errors=True)
         funcs = [ln.split()[2] for ln in out.splitlines() if len(ln.split()) == 3 and ln.split()[1] == "T"]
-        assert (sum(f.startswith("fmi2") for f in funcs), sum(f.startswith("fmi3") for f in funcs)) == (34, 75)
+        # The plant adds the ten FMI 2.0 Model Exchange functions (docs/model_exchange.md).
+        n2 = 44 if name == "quadplant" else 34
+        assert (sum(f.startswith("fmi2") for f in funcs), sum(f.startswith("fmi3") for f in funcs)) == (n2, 75)

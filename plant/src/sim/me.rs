@@ -57,9 +57,11 @@ pub struct MeState {
     /// The sample period of the noise [s].
     period: f64,
     /// The reaction torque about body z of the last speed jump of the rotors without a lag
-    /// [N m], acting until `reaction_until` (since the start [s]).
+    /// [N m], acting until the time event at `reaction_until` (since the start [s]) clears it.
     reaction: f64,
     reaction_until: f64,
+    /// The gust has started (at its time event): the right-hand side moves it on.
+    gust_started: bool,
 }
 
 impl MeState {
@@ -165,8 +167,9 @@ impl Sim {
         g.crashed || (g.enabled && g.on_ground && z <= 0.0 && f.sum() * self.quad.dyn_.thrust_axis()[2] <= v.m * v.g)
     }
 
-    /// The derivatives at `elapsed` (time since the start) into `dx` (N_STATES long).
-    pub fn me_derivatives(&self, me: &MeState, u: &Inputs, elapsed: f64, dx: &mut [f64]) {
+    /// The derivatives into `dx` (N_STATES long). Between events the plant is autonomous: the
+    /// time (`_elapsed`, since the start) acts through the time events only.
+    pub fn me_derivatives(&self, me: &MeState, u: &Inputs, _elapsed: f64, dx: &mut [f64]) {
         dx.fill(0.0);
         if self.quad.ground.crashed {
             return;
@@ -197,9 +200,9 @@ impl Sim {
                 }
             }
             w[3] -= v.j_m * d_omega;
-            if elapsed < me.reaction_until - EVENT_TOL {
-                w[3] += me.reaction;
-            }
+            // Until the time event that ends it: the right-hand side up to an event is the one
+            // before it (its left limit).
+            w[3] += me.reaction;
         }
         let wind = self.wind.at_with(&Vector3::new(s[0], s[1], s[2]), &u.wind);
         let d = rigid_body_rhs_in_air(&v, &self.quad.aero, &wind, &w, v.omega_r(&f), &s);
@@ -209,7 +212,7 @@ impl Sim {
         for i in 6..10 {
             dx[i] -= NORM_GAIN * (n2 - 1.0) * s[i];
         }
-        if self.wind.is_gusty() && elapsed >= self.wind.gust_start() - EVENT_TOL {
+        if me.gust_started {
             let (pos, vel) = (self.quad.dyn_.pos(), self.quad.dyn_.vel());
             dx[17] = self.wind.advection_speed(&pos, &vel);
         }
@@ -255,6 +258,12 @@ impl Sim {
             self.fault_active = true;
             on_event(SimEvent::FaultActive { rotor, loss: l_fault, at: elapsed });
         }
+        if self.wind.is_gusty() && elapsed >= self.wind.gust_start() - EVENT_TOL {
+            me.gust_started = true;
+        }
+        if me.reaction != 0.0 && elapsed >= me.reaction_until - EVENT_TOL {
+            me.reaction = 0.0;
+        }
         out.states_changed |= self.me_ground(u, elapsed, &mut on_event);
         out.states_changed |= self.me_spin(me, u, elapsed);
         if self.noise.iter().any(|s| *s > 0.0) && elapsed >= me.next_sample - EVENT_TOL {
@@ -268,13 +277,13 @@ impl Sim {
         if rotor > 0 && !self.fault_active {
             next = next.min(t_fault);
         }
-        if self.wind.is_gusty() && elapsed < self.wind.gust_start() - EVENT_TOL {
+        if self.wind.is_gusty() && !me.gust_started {
             next = next.min(self.wind.gust_start());
         }
         if self.noise.iter().any(|s| *s > 0.0) {
             next = next.min(me.next_sample);
         }
-        if elapsed < me.reaction_until - EVENT_TOL {
+        if me.reaction != 0.0 {
             next = next.min(me.reaction_until);
         }
         out.next_event = next.is_finite().then_some(next.max(elapsed));
@@ -338,7 +347,7 @@ impl Sim {
         let loss = self.me_loss(&u.loss);
         let r = &self.quad.rotors;
         let d = v.omega_r(&r.thrust(&eff, &loss, &u.offset)) - v.omega_r(&r.thrust(&before, &loss, &u.offset));
-        let left = if elapsed < me.reaction_until { me.reaction * (me.reaction_until - elapsed) } else { 0.0 };
+        let left = me.reaction * (me.reaction_until - elapsed).max(0.0);
         me.reaction = (left - v.j_m * d) / super::MAX_SUBSTEP;
         me.reaction_until = elapsed + super::MAX_SUBSTEP;
         changed
@@ -412,5 +421,136 @@ impl Sim {
     /// Whether the plant integrates the rigid body (the states exist).
     pub fn me_rigid(&self) -> bool {
         rigid(&self.quad.dyn_).is_some()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::{SimConfig, MAX_SUBSTEP};
+    use crate::{ModelKind, Vehicle};
+
+    fn config(z0: f64) -> SimConfig {
+        SimConfig {
+            vehicle: Vehicle::default(),
+            kind: ModelKind::RigidBody,
+            f_max: 3.985,
+            thrust_limits: true,
+            motor_tau: 0.0,
+            rotor_reaction: true,
+            pos0: Vector3::new(0.0, 0.0, z0),
+            psi0: 0.3,
+            ground: true,
+            crash_speed: 1.0,
+            fault: (0, 0.0, 1.0),
+            noise: [0.0; 4],
+            seed: 1,
+            max_substeps: 1000,
+        }
+    }
+
+    fn inputs(cmd: [f64; 4]) -> Inputs {
+        Inputs { cmd: Vector4::from(cmd), ..Default::default() }
+    }
+
+    /// One classical RK4 step of the Model Exchange right-hand side (the states set and read
+    /// back as an importer's solver does).
+    fn rk4_me(sim: &mut Sim, me: &MeState, u: &Inputs, t: f64, h: f64) {
+        let mut x = [0.0; N_STATES];
+        sim.me_states(&mut x);
+        let f = |sim: &mut Sim, x: &[f64; N_STATES], t: f64| {
+            let mut d = [0.0; N_STATES];
+            sim.me_set_states(x);
+            sim.me_derivatives(me, u, t, &mut d);
+            d
+        };
+        let add = |x: &[f64; N_STATES], d: &[f64; N_STATES], a: f64| std::array::from_fn(|i| x[i] + a * d[i]);
+        let k1 = f(sim, &x, t);
+        let k2 = f(sim, &add(&x, &k1, h / 2.0), t + h / 2.0);
+        let k3 = f(sim, &add(&x, &k2, h / 2.0), t + h / 2.0);
+        let k4 = f(sim, &add(&x, &k3, h), t + h);
+        let y: [f64; N_STATES] =
+            std::array::from_fn(|i| x[i] + (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) * (h / 6.0));
+        sim.me_set_states(&y);
+    }
+
+    #[test]
+    fn a_command_jump_reacts_on_the_yaw_rate_as_in_co_simulation() {
+        let hover = Vehicle::default().hover_thrust();
+        let (first, jump) = ([hover; 4], [hover + 0.4, hover - 0.3, hover + 0.2, hover - 0.1]);
+        let mut cs = Sim::new(&config(1.0)).unwrap();
+        let none = Vector4::zeros();
+        cs.advance(&Vector4::from(first), &none, &none, 1e-3, |_| {}).unwrap();
+        cs.advance(&Vector4::from(jump), &none, &none, 1e-3, |_| {}).unwrap();
+        let mut me_sim = Sim::new(&config(1.0)).unwrap();
+        let mut me = MeState::new(1e-3);
+        let (u0, u1) = (inputs(first), inputs(jump));
+        me_sim.me_update(&mut me, &u0, 0.0, |_| {}).unwrap();
+        rk4_me(&mut me_sim, &me, &u0, 0.0, 1e-3);
+        let up = me_sim.me_update(&mut me, &u1, 1e-3, |_| {}).unwrap();
+        assert_eq!(up.next_event, Some(1e-3 + MAX_SUBSTEP), "the reaction ends at a time event");
+        assert!(me.reaction != 0.0);
+        rk4_me(&mut me_sim, &me, &u1, 1e-3, 1e-3);
+        let (a, b) = (cs.quad.dyn_.outputs(), me_sim.quad.dyn_.outputs());
+        assert!(b.body_rates[2].abs() > 1e-3, "the jump spun the body: r = {}", b.body_rates[2]);
+        assert!((a.body_rates - b.body_rates).norm() < 1e-12, "{} vs {}", a.body_rates, b.body_rates);
+        assert!((a.pos - b.pos).norm() < 1e-15 && (a.euler - b.euler).norm() < 1e-12);
+    }
+
+    #[test]
+    fn a_touchdown_too_fast_is_a_crash_and_stops_the_derivatives() {
+        let mut sim = Sim::new(&config(1.0)).unwrap();
+        let mut me = MeState::new(1e-3);
+        let u = inputs([0.0; 4]);
+        sim.me_update(&mut me, &u, 0.0, |_| {}).unwrap();
+        let (mut z, mut t) = ([0.0; N_INDICATORS], 0.0);
+        while {
+            sim.me_indicators(&u, &mut z);
+            z[0] > 0.0
+        } {
+            rk4_me(&mut sim, &me, &u, t, 1e-3);
+            t += 1e-3;
+        }
+        assert!((t - (2.0f64 / 9.81).sqrt()).abs() < 2e-3, "{t}");
+        let mut events = Vec::new();
+        sim.me_update(&mut me, &u, t, |e| events.push(e)).unwrap();
+        assert!(matches!(events[..], [SimEvent::Touchdown { crashed: true, .. }]), "{events:?}");
+        assert!(sim.quad.ground.crashed && sim.quad.dyn_.pos()[2] == 0.0);
+        let mut d = [1.0; N_STATES];
+        sim.me_derivatives(&me, &u, t, &mut d);
+        assert!(d.iter().all(|x| *x == 0.0));
+    }
+
+    #[test]
+    fn resting_on_the_ground_until_the_lift_beats_the_weight() {
+        let mut sim = Sim::new(&config(0.0)).unwrap();
+        let mut me = MeState::new(1e-3);
+        let hover = Vehicle::default().hover_thrust();
+        let (low, high) = (inputs([0.9 * hover; 4]), inputs([1.1 * hover; 4]));
+        sim.me_update(&mut me, &low, 0.0, |_| {}).unwrap();
+        let mut d = [1.0; N_STATES];
+        sim.me_derivatives(&me, &low, 0.0, &mut d);
+        assert!(d.iter().all(|x| *x == 0.0), "at rest");
+        let mut z = [0.0; N_INDICATORS];
+        sim.me_indicators(&low, &mut z);
+        assert!(z[1] < 0.0);
+        sim.me_indicators(&high, &mut z);
+        assert!(z[1] > 0.0, "the lift-off indicator rises through 0");
+        sim.me_derivatives(&me, &high, 0.0, &mut d);
+        assert!(d[5] > 0.0, "it lifts off as soon as the lift beats the weight");
+        sim.me_update(&mut me, &high, 0.0, |_| {}).unwrap();
+        assert!(!sim.quad.ground.on_ground);
+    }
+
+    #[test]
+    fn the_paper_model_and_turbulence_are_co_simulation_only() {
+        let c = SimConfig { kind: ModelKind::Paper, ..config(1.0) };
+        let mut sim = Sim::new(&c).unwrap();
+        let e = sim.me_update(&mut MeState::new(1e-3), &inputs([0.0; 4]), 0.0, |_| {}).unwrap_err();
+        assert!(e.contains("model = 1"), "{e}");
+        let env = crate::sim::Environment { turbulence_w20: 7.72, ..Default::default() };
+        let mut sim = Sim::with_environment(&config(1.0), &env).unwrap();
+        let e = sim.me_update(&mut MeState::new(1e-3), &inputs([0.0; 4]), 0.0, |_| {}).unwrap_err();
+        assert!(e.contains("turbulence_w20"), "{e}");
     }
 }

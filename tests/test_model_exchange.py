@@ -1,0 +1,251 @@
+"""The plant as a Model Exchange FMU (FMI 2.0 and 3.0), integrated by real importers.
+
+- fmpy's validate_fmu finds no problem in the plant's FMI 2.0 and 3.0 FMUs, which declare
+  ModelExchange beside CoSimulation;
+- fmpy.simulate_fmu integrates the ME plant with CVode and with Euler (FMI 2.0 and 3.0): a hover
+  at hover thrust holds z within 1 mm for 5 s, and a free fall from 1 m ends in a crash (the
+  touchdown state event);
+- a closed loop of the Co-Simulation controller and the ME plant integrated by fmpy's CVode
+  between the 1 ms communication points (an event at every point, where the inputs jump) flies
+  Scenario 1 in the physical setting within 1e-4 m of the Co-Simulation plant's RK4;
+- the reference simulator fmusim (on PATH or named by QUADFTC_FMUSIM; skipped where absent)
+  integrates the FMI 2.0 ME plant with CVode and Euler.
+"""
+
+from __future__ import annotations
+
+import csv
+import ctypes
+import math
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description, simulate_fmu
+from fmpy.fmi2 import FMU2Model
+from fmpy.validation import validate_fmu
+
+from quadftc_sim.catalog import Catalog
+from quadftc_sim.harness import FMU_DIR, Slave, fmu_path
+
+HOVER = 0.65 * 9.81 / 4  # the default vehicle's hover thrust per rotor [N]
+CMDS = [f"F_cmd_{i}" for i in range(1, 5)]
+
+
+def plant_path(version: int) -> Path:
+    p = FMU_DIR / ("fmi3" if version == 3 else "") / "quadplant.fmu"
+    if not p.exists():
+        pytest.skip(f"{p} does not exist: run `cargo xtask fmu` first")
+    return p
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_the_plant_declares_both_interfaces_and_validates(version):
+    path = plant_path(version)
+    assert validate_fmu(str(path)) == []
+    md = read_model_description(str(path))
+    assert md.modelExchange is not None and md.coSimulation is not None
+    assert len(md.derivatives) == 18
+    states = [d.variable.derivative.name for d in md.derivatives]
+    assert states[:3] == ["state_x", "state_y", "state_z"] and states[-1] == "state_gust_s"
+    assert md.numberOfEventIndicators == 2
+
+
+def _simulate(path, solver, start, stop=5.0, output=("z", "crashed", "on_ground")):
+    return simulate_fmu(str(path), fmi_type="ModelExchange", solver=solver, step_size=1e-3 if solver == "Euler" else None,
+                        output_interval=1e-2, stop_time=stop, start_values=start, output=list(output),
+                        relative_tolerance=1e-8)
+
+
+@pytest.mark.parametrize("version", [2, 3])
+@pytest.mark.parametrize("solver", ["CVode", "Euler"])
+def test_hover_holds_its_altitude(version, solver):
+    start = {"z0": 1.0, **{c: HOVER for c in CMDS}}
+    r = _simulate(plant_path(version), solver, start)
+    assert r["time"][-1] == pytest.approx(5.0)
+    assert np.abs(r["z"] - 1.0).max() < 1e-3, np.abs(r["z"] - 1.0).max()
+    assert not r["crashed"].any()
+
+
+@pytest.mark.parametrize("version", [2, 3])
+@pytest.mark.parametrize("solver", ["CVode", "Euler"])
+def test_a_free_fall_ends_in_a_crash_at_the_touchdown_event(version, solver):
+    r = _simulate(plant_path(version), solver, {"z0": 1.0}, stop=1.0)
+    t_hit = math.sqrt(2.0 / 9.81)  # the drag K6 changes it by far less than the output interval
+    before, after = r["time"] < t_hit - 0.02, r["time"] > t_hit + 0.02
+    assert not r["crashed"][before].any() and r["crashed"][after].all()
+    assert (r["z"][after] == 0.0).all() and r["on_ground"][after].all()
+    z_free = 1.0 - 0.5 * 9.81 * r["time"][before] ** 2
+    # fmpy's Euler records each output interval one interval late.
+    assert np.abs(r["z"][before] - z_free).max() < (2e-3 if solver == "CVode" else 3e-2)
+
+
+class NoInput:
+    """fmpy's solvers apply the inputs through this: the loop sets them itself."""
+
+    def apply(self, t):
+        pass
+
+
+class MePlant:
+    """An FMI 2.0 Model Exchange instance of the plant, with the event iteration."""
+
+    def __init__(self, path: Path):
+        self.md = read_model_description(str(path))
+        self.dir = extract(str(path))
+        self.vars = {v.name: v for v in self.md.modelVariables}
+        self.log = []
+        self.fmu = FMU2Model(guid=self.md.guid, unzipDirectory=self.dir,
+                             modelIdentifier=self.md.modelExchange.modelIdentifier, instanceName="plant")
+        self.fmu.instantiate(loggingOn=False)
+        self.nx, self.nz = len(self.md.derivatives), self.md.numberOfEventIndicators
+        self.next_event = math.inf
+
+    def set(self, name, value):
+        v = self.vars[name]
+        if v.type == "Real":
+            self.fmu.setReal([v.valueReference], [float(value)])
+        elif v.type == "Integer":
+            self.fmu.setInteger([v.valueReference], [int(value)])
+        else:
+            self.fmu.setBoolean([v.valueReference], [bool(value)])
+
+    def event_update(self) -> bool:
+        """Event Mode's iteration; True if the continuous states changed."""
+        changed = False
+        while True:
+            need, terminate, _, values_changed, defined, t_next = self.fmu.newDiscreteStates()
+            changed |= bool(values_changed)
+            assert not terminate
+            if not need:
+                break
+        self.next_event = t_next if defined else math.inf
+        return changed
+
+    def event(self):
+        self.fmu.enterEventMode()
+        self.event_update()
+        self.fmu.enterContinuousTimeMode()
+
+    def free(self):
+        self.fmu.freeInstance()
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+
+def _set_stop_time(solver, t):
+    from fmpy.sundials.libraries import sundials_cvode
+    f = sundials_cvode.CVodeSetStopTime
+    f.argtypes, f.restype = [ctypes.c_void_p, ctypes.c_double], ctypes.c_int
+    assert f(solver.cvode_mem, t) == 0
+
+
+def me_closed_loop(spec, rtol=1e-10):
+    """The CS controller and the ME plant at the spec's communication points: at each point the
+    scripted inputs, the exchange in dependency order (as harness.CoSim), an event of the plant
+    (its inputs jumped), the controller's step, then fmpy's CVode from the point to the next,
+    stopping at the plant's time events and handling its state events."""
+    from fmpy.sundials import CVodeSolver
+    ctrl = Slave(fmu_path("quadftc"), "quadftc")
+    plant = MePlant(fmu_path("quadplant"))
+    try:
+        side = {"ctrl": ctrl, "plant": plant}
+        for (s, name), value in spec.params().items():
+            side[s].set(name, value)
+        start, stop, h = 0.0, spec.stop, spec.step
+        ctrl.call("setupExperiment", startTime=start, stopTime=stop)
+        ctrl.call("enterInitializationMode")
+        plant.fmu.setupExperiment(startTime=start, stopTime=stop)
+        plant.fmu.enterInitializationMode()
+        for s, name, value in spec.script(start):
+            side[s].set(name, value)
+        plant.fmu.exitInitializationMode()
+        p2c = [n for n in ctrl.vars if ctrl.vars[n].causality == "input" and n in plant.vars
+               and plant.vars[n].causality == "output"]
+        c2p = [n for n in plant.vars if plant.vars[n].causality == "input" and n in ctrl.vars
+               and ctrl.vars[n].causality == "output"]
+        p_out, c_in = [plant.vars[n].valueReference for n in p2c], [ctrl.vars[n].valueReference for n in p2c]
+        c_out, p_in = [ctrl.vars[n].valueReference for n in c2p], [plant.vars[n].valueReference for n in c2p]
+        ctrl.call("setReal", c_in, plant.fmu.getReal(p_out))
+        ctrl.call("exitInitializationMode")
+        plant.event_update()
+        plant.fmu.enterContinuousTimeMode()
+        f = plant.fmu
+        solver = CVodeSolver(nx=plant.nx, nz=plant.nz, get_x=f.getContinuousStates, set_x=f.setContinuousStates,
+                             get_dx=f.getDerivatives, get_z=f.getEventIndicators,
+                             get_nominals=f.getNominalsOfContinuousStates, set_time=f.setTime, input=NoInput(),
+                             startTime=start, maxStep=h, relativeTolerance=rtol, maxNumSteps=100000)
+        pos = [plant.vars[n].valueReference for n in ("x", "y", "z")]
+        n = int(math.ceil((stop - start) / h - 1e-9))
+        out = np.empty((n + 1, 3))
+        for k in range(n + 1):
+            t = min(start + k * h, stop)
+            for s, name, value in spec.script(t):
+                side[s].set(name, value)
+            ctrl.call("setReal", c_in, f.getReal(p_out))
+            f.setReal(p_in, ctrl.call("getReal", c_out))
+            out[k] = f.getReal(pos)
+            if k == n:
+                break
+            plant.event()
+            solver.reset(t)
+            t1 = min(start + (k + 1) * h, stop)
+            ctrl.call("doStep", t, t1 - t)
+            tc = t
+            while tc < t1 - 1e-12:
+                # A time event within a tolerance of the point is the point's.
+                te = plant.next_event if plant.next_event < t1 - 1e-9 else t1
+                _set_stop_time(solver, te)
+                root, _, tret = solver.step(tc, te)
+                f.setTime(tret)
+                enter, terminate = f.completedIntegratorStep()
+                assert not terminate
+                tc = tret
+                if root or enter or (tc >= plant.next_event - 1e-9):
+                    plant.event()
+                    solver.reset(tc)
+            f.setTime(t1)
+        return out
+    finally:
+        ctrl.free()
+        plant.free()
+
+
+def test_cvode_closed_loop_flies_scenario_1_as_the_rk4_plant():
+    spec = Catalog.load().spec("scenario1_physical_mode2")
+    reference = spec.run(record=["x", "y", "z"])
+    rk4 = np.column_stack([reference["x"], reference["y"], reference["z"]])
+    me = me_closed_loop(spec)
+    err = np.abs(me - rk4).max(axis=0)
+    print(f"max abs(ME - RK4) in x, y, z: {err}")
+    assert (rk4[:, 2].max() > 0.9), "it took off"
+    assert err.max() < 1e-4, f"max |ME - RK4| in x, y, z: {err}"
+
+
+def _fmusim() -> str | None:
+    return os.environ.get("QUADFTC_FMUSIM") or shutil.which("fmusim")
+
+
+# FMI 2.0 only: fmusim 0.8.0 stops right after fmi3InstantiateModelExchange with "FMI call
+# failed" and no further call into the FMU (docs/model_exchange.md, open question).
+@pytest.mark.parametrize("version", [2])
+@pytest.mark.parametrize("solver", ["cvode", "euler"])
+def test_fmusim_integrates_the_me_plant(version, solver, tmp_path):
+    exe = _fmusim()
+    if exe is None:
+        pytest.skip("fmusim is not on PATH (set QUADFTC_FMUSIM to use one)")
+    out = tmp_path / "out.csv"
+    starts = ["z0=1"] + [f"{c}={HOVER!r}" for c in CMDS]
+    args = [exe, "simulate", "--interface-type", "me", "--solver", solver, "--stop-time", "5",
+            "--output-interval", "0.01", "--output-file", str(out)]
+    for s in starts:
+        args += ["--start-value", s]
+    r = subprocess.run(args + [str(plant_path(version))], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stdout + r.stderr
+    with open(out) as fh:
+        rows = list(csv.DictReader(fh))
+    z = np.array([float(row["z"]) for row in rows])
+    t = np.array([float(row["time"]) for row in rows])
+    assert t[-1] == pytest.approx(5.0) and np.abs(z - 1.0).max() < 1e-3
