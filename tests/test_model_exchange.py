@@ -249,3 +249,90 @@ def test_fmusim_integrates_the_me_plant(version, solver, tmp_path):
     z = np.array([float(row["z"]) for row in rows])
     t = np.array([float(row["time"]) for row in rows])
     assert t[-1] == pytest.approx(5.0) and np.abs(z - 1.0).max() < 1e-3
+
+
+class LoggedMePlant(MePlant):
+    """MePlant with the FMU's log lines kept (errors are always passed on)."""
+
+    def __init__(self, path: Path, **starts):
+        from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions,
+                               fmi2CallbackLoggerTYPE, fmi2StepFinishedTYPE)
+        from fmpy.logging import addLoggerProxy
+        self.md = read_model_description(str(path))
+        self.dir = extract(str(path))
+        self.vars = {v.name: v for v in self.md.modelVariables}
+        self.log = []
+        cb = fmi2CallbackFunctions()
+        cb.logger = fmi2CallbackLoggerTYPE(lambda env, name, status, cat, msg: self.log.append(msg.decode()))
+        libc = ctypes.CDLL(None)
+        libc.calloc.restype, libc.calloc.argtypes = ctypes.c_void_p, [ctypes.c_size_t, ctypes.c_size_t]
+        libc.free.argtypes = [ctypes.c_void_p]
+        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(lambda n, s: libc.calloc(n, s))
+        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(lambda p: libc.free(p))
+        cb.stepFinished = fmi2StepFinishedTYPE()
+        cb.componentEnvironment = None
+        addLoggerProxy(ctypes.byref(cb))
+        self._cb = cb
+        self.fmu = FMU2Model(guid=self.md.guid, unzipDirectory=self.dir,
+                             modelIdentifier=self.md.modelExchange.modelIdentifier, instanceName="plant")
+        self.fmu.instantiate(callbacks=cb, loggingOn=False)
+        self.nx, self.nz = len(self.md.derivatives), self.md.numberOfEventIndicators
+        self.next_event = math.inf
+        for name, value in starts.items():
+            self.set(name, value)
+        self.fmu.setupExperiment(startTime=0.0)
+        self.fmu.enterInitializationMode()
+        self.fmu.exitInitializationMode()
+
+    def fails(self, call) -> str:
+        """The log line of a call that must fail."""
+        n = len(self.log)
+        with pytest.raises(Exception):
+            call()
+        assert len(self.log) > n, "an error has a log line"
+        return self.log[-1]
+
+
+def test_model_exchange_errors_name_the_function_the_variable_and_the_value():
+    p = LoggedMePlant(plant_path(2), z0=1.0)
+    try:
+        x = (ctypes.c_double * p.nx)()
+        p.fmu.getContinuousStates(x, p.nx)
+        assert x[2] == 1.0 and x[6] == 1.0  # z0, and the unit quaternion
+        # Event Mode after initialization: the solver's calls belong to Continuous-Time Mode.
+        line = p.fails(lambda: p.fmu.setContinuousStates(x, p.nx))
+        assert line == "fmi2SetContinuousStates: illegal call in state eventMode"
+        p.fmu.reset()
+        p.fmu.setupExperiment(startTime=0.0)
+        p.fmu.enterInitializationMode()
+        p.fmu.exitInitializationMode()
+        p.event_update()
+        p.fmu.enterContinuousTimeMode()
+        line = p.fails(lambda: p.fmu.getDerivatives((ctypes.c_double * 3)(), 3))
+        assert line == "fmi2GetDerivatives: nx = 3, but quadplant has 18"
+        p.fmu.reset()
+        p.fmu.setupExperiment(startTime=0.0)
+        p.fmu.enterInitializationMode()
+        p.fmu.exitInitializationMode()
+        p.event_update()
+        p.fmu.enterContinuousTimeMode()
+        x[2] = float("nan")
+        line = p.fails(lambda: p.fmu.setContinuousStates(x, p.nx))
+        vr = p.vars["state_z"].valueReference
+        assert line == f"fmi2SetContinuousStates: x[2] (state state_z, value reference {vr}) = NaN is not finite; " \
+                       "nothing was set"
+        p.fmu.reset()
+        line = p.fails(lambda: p.fmu.setTime(1.0))
+        assert line == "fmi2SetTime: illegal call in state instantiated"
+    finally:
+        p.free()
+
+
+def test_the_co_simulation_only_settings_are_refused_in_model_exchange():
+    for starts, why in [({"model": 1}, "model = 1"), ({"turbulence_w20": 7.72}, "turbulence_w20 > 0")]:
+        p = LoggedMePlant(plant_path(2), z0=1.0, **starts)
+        try:
+            line = p.fails(lambda: p.fmu.newDiscreteStates())
+            assert line.startswith("fmi2NewDiscreteStates: ") and why in line, line
+        finally:
+            p.free()
