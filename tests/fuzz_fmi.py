@@ -137,6 +137,8 @@ class Fmu:
         md = ET.parse(self.dir / "modelDescription.xml").getroot()
         self.guid = md.get("guid").encode()
         self.identifier = md.find("CoSimulation").get("modelIdentifier")
+        # The plant also declares Model Exchange (docs/model_exchange.md): fmuType 0 is its.
+        self.model_exchange = md.find("ModelExchange") is not None
         self.vars = [Var(i + 1, sv) for i, sv in enumerate(md.find("ModelVariables"))]
         self.by_type = {t: [v for v in self.vars if v.type == t] for t in ("Real", "Integer", "Boolean", "String")}
         self.categories = [c.get("name") for c in md.find("LogCategories")]
@@ -549,8 +551,10 @@ class Fuzzer:
 
     def op_bad_instantiate(self):
         self.called.add("fmi2Instantiate")
-        for args, what in [(dict(guid=b"{not-the-guid}"), "wrong GUID"), (dict(fmu_type=0), "ModelExchange"),
-                           (dict(name=None), "NULL name"), (dict(guid=None), "")]:
+        cases = [(dict(guid=b"{not-the-guid}"), "wrong GUID"), (dict(name=None), "NULL name"), (dict(guid=None), "")]
+        if not self.fmu.model_exchange:
+            cases.insert(1, (dict(fmu_type=0), "ModelExchange"))
+        for args, what in cases:
             if what == "":
                 c = self.fmu.f("fmi2Instantiate")(b"x", 1, None, None, C.byref(self.fmu.callbacks), 0, 0)
                 what = "NULL GUID"

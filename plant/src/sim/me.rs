@@ -72,7 +72,8 @@ impl MeState {
     pub fn check(&self) -> Result<(), String> {
         let times = [self.next_sample, self.period, self.reaction, self.reaction_until];
         let mut all = self.spun.iter().chain(self.noise.iter()).chain(times.iter());
-        if all.any(|x| !x.is_finite()) || self.period <= 0.0 {
+        // A plant not yet initialized has no noise period yet.
+        if all.any(|x| !x.is_finite()) || self.period < 0.0 || (self.started && self.period <= 0.0) {
             return Err("the Model Exchange state is not finite (or the noise period is not positive)".into());
         }
         Ok(())
@@ -245,6 +246,9 @@ impl Sim {
         mut on_event: impl FnMut(SimEvent),
     ) -> Result<Update, String> {
         self.me_supported()?;
+        if me.period.is_nan() || me.period <= 0.0 {
+            return Err(format!("the noise period {} s is not positive", me.period));
+        }
         let mut out = Update::default();
         self.elapsed = elapsed;
         self.wind.input = u.wind;
