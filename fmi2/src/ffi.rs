@@ -718,7 +718,7 @@ real_vector!(
 );
 
 /// Exports the ten Model Exchange functions of FMI 2.0 for model type `$m` (beside
-/// [`export_fmu!`]'s 34; the model implements `Model::model_exchange` and `Model::continuous`).
+/// [`crate::export_fmu!`]'s 34; the model implements `Model::model_exchange` and `Model::continuous`).
 #[macro_export]
 macro_rules! export_fmu_me {
     ($m:ty) => {

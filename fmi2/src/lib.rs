@@ -1,4 +1,5 @@
-//! The FMI 2.0 Co-Simulation export runtime: the fmi2 C types, entry points and XML dialect
+//! The FMI 2.0 Co-Simulation export runtime, with Model Exchange for a model that implements
+//! `Model::model_exchange` ([`export_fmu_me!`] adds its ten functions): the fmi2 C types, entry points and XML dialect
 //! over the version-neutral core (fmi-core), which holds the model trait, the values, the
 //! checks, the FMU states and logging.
 //!

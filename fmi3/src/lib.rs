@@ -11,7 +11,8 @@
 //! The FMI 2.0 and 3.0 symbols have different names, so one cdylib exports both: an FMU crate
 //! calls `fmi2_cs::export_fmu!(M)` and `fmi3_cs::export_fmu3!(M)`.
 //!
-//! Declared and enforced: Co-Simulation only, hasEventMode = false, no clocks, no structural
+//! Declared and enforced: Co-Simulation, and Model Exchange for a model that implements
+//! `Model::model_exchange` (fmi_core::me: the ME entry points here serve it), hasEventMode = false, no clocks, no structural
 //! parameters (no Configuration Mode), providesIntermediateUpdate = false,
 //! mightReturnEarlyFromDoStep = false, no directional or adjoint derivatives, no output
 //! derivatives, no per-element dependencies. Their functions are exported and return fmi3Error
@@ -68,7 +69,8 @@ macro_rules! __fmi3_other_type {
 }
 
 /// Exports the fmi3 functions of a Co-Simulation FMU for model type `$m`, unprefixed: every
-/// function of fmi3Functions.h (Model Exchange and Scheduled Execution ones refuse).
+/// function of fmi3Functions.h (Scheduled Execution ones refuse, and Model Exchange ones for a model
+/// without it).
 ///
 /// Each symbol is checked against the function-pointer typedef of the official headers (via
 /// fmi-sys): a signature that differs from `fmi3FunctionTypes.h` does not compile.
