@@ -2,7 +2,8 @@
 
 - fmpy's validate_fmu finds no problem in the plant's FMI 2.0 and 3.0 FMUs, which declare
   ModelExchange beside CoSimulation;
-- fmpy.simulate_fmu integrates the ME plant with CVode and with Euler (FMI 2.0 and 3.0): a hover
+- fmpy.simulate_fmu integrates the ME plant with CVode and with Euler (FMI 2.0 and 3.0): the
+  scheduled fault and the noise samples act at their time events; a hover
   at hover thrust holds z within 1 mm for 5 s, and a free fall from 1 m ends in a crash (the
   touchdown state event);
 - a closed loop of the Co-Simulation controller and the ME plant integrated by fmpy's CVode
@@ -336,3 +337,13 @@ def test_the_co_simulation_only_settings_are_refused_in_model_exchange():
             assert line.startswith("fmi2NewDiscreteStates: ") and why in line, line
         finally:
             p.free()
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_the_fault_and_the_noise_samples_are_time_events(version):
+    start = {"z0": 1.0, "fault_rotor": 2, "fault_time": 0.5, "noise_pos": 1e-3, **{c: HOVER for c in CMDS}}
+    r = _simulate(plant_path(version), "CVode", start, stop=1.0, output=("F_2", "x", "state_x"))
+    before, after = r["time"] < 0.5 - 1e-9, r["time"] >= 0.5 + 1e-9
+    assert (r["F_2"][before] == HOVER).all() and (r["F_2"][after] == 0.0).all()
+    noise = r["x"] - r["state_x"]  # the held sample of the position noise
+    assert 3e-4 < noise[before].std() < 3e-3 and len(set(noise)) > 50
