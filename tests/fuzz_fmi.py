@@ -81,18 +81,31 @@ SIGNATURES = {
 assert len(SIGNATURES) == 34
 
 
+def enumeration_ranges(md):
+    """The (min, max) of each FMI 2.0 enumeration type: its items' values."""
+    out = {}
+    for st in md.iter("SimpleType"):
+        items = [int(i.get("value")) for i in st.iter("Item")]
+        if items:
+            out[st.get("name")] = (str(min(items)), str(max(items)))
+    return out
+
+
 class Var:
-    def __init__(self, index, sv):
+    def __init__(self, index, sv, enums=None):
         self.index = index
         self.name = sv.get("name")
         self.vr = int(sv.get("valueReference"))
         self.causality = sv.get("causality", "local")
         self.variability = sv.get("variability", "continuous")
-        t = [c for c in sv if c.tag in ("Real", "Integer", "Boolean", "String")][0]
-        self.type = t.tag
+        t = [c for c in sv if c.tag in ("Real", "Integer", "Enumeration", "Boolean", "String")][0]
+        # FMI 2.0 reads and writes an enumeration as an Integer, in its type's range.
+        self.type = "Integer" if t.tag == "Enumeration" else t.tag
         self.start = t.get("start")
-        self.min = t.get("min")
-        self.max = t.get("max")
+        self.min, self.max = t.get("min"), t.get("max")
+        if t.tag == "Enumeration":
+            lo, hi = (enums or {})[t.get("declaredType")]
+            self.min, self.max = self.min or lo, self.max or hi
         self.initial = sv.get("initial") or self.default_initial()
 
     def default_initial(self):
@@ -137,7 +150,8 @@ class Fmu:
         md = ET.parse(self.dir / "modelDescription.xml").getroot()
         self.guid = md.get("guid").encode()
         self.identifier = md.find("CoSimulation").get("modelIdentifier")
-        self.vars = [Var(i + 1, sv) for i, sv in enumerate(md.find("ModelVariables"))]
+        enums = enumeration_ranges(md)
+        self.vars = [Var(i + 1, sv, enums) for i, sv in enumerate(md.find("ModelVariables"))]
         self.by_type = {t: [v for v in self.vars if v.type == t] for t in ("Real", "Integer", "Boolean", "String")}
         self.categories = [c.get("name") for c in md.find("LogCategories")]
         self.outputs = [v for v in self.vars if v.causality == "output"]

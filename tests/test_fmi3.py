@@ -91,6 +91,8 @@ class Side:
             (self.fmu.setReal if self.version == 2 else self.fmu.setFloat64)([v.valueReference], [float(value)])
         elif v.type in ("Integer", "Int32"):
             (self.fmu.setInteger if self.version == 2 else self.fmu.setInt32)([v.valueReference], [int(value)])
+        elif v.type == "Enumeration":  # FMI 3.0 writes an enumeration as an Int64, FMI 2.0 as an Integer
+            (self.fmu.setInteger if self.version == 2 else self.fmu.setInt64)([v.valueReference], [int(value)])
         else:
             self.fmu.setBoolean([v.valueReference], [bool(value)])
 

@@ -102,7 +102,8 @@ fn variables(import: &Fmi2Import) -> Vec<Var> {
     for v in import.model_description().get_model_variables() {
         let kind = match v.elem {
             ScalarVariableElement::Real(_) => Kind::Real,
-            ScalarVariableElement::Integer(_) => Kind::Integer,
+            // FMI 2.0 reads and writes an enumeration as an Integer.
+            ScalarVariableElement::Integer(_) | ScalarVariableElement::Enumeration => Kind::Integer,
             ScalarVariableElement::Boolean(_) => Kind::Boolean,
             _ => continue,
         };

@@ -52,8 +52,8 @@ pub mod xml;
 pub use instance::{Body, Error, FmuState, Instance};
 pub use logging::{Category, Level, Log, LogMessage};
 pub use model::{
-    concat3, Causality, DependencyKind, Initial, Model, ModelError, ModelInfo, Start, Store, Type, Variability,
-    Variable,
+    concat3, Causality, DependencyKind, Enumeration, Initial, Item, Model, ModelError, ModelInfo, Start, Store,
+    Terminal, Type, Variability, Variable,
 };
 pub use states::{Dialect, State};
 
@@ -61,7 +61,12 @@ pub use states::{Dialect, State};
 /// the whole variable table (names, value references, types, causality, variability, start
 /// values), so it changes with the interface, and both interfaces of a binary share it.
 pub fn guid_of<M: Model>() -> String {
-    let text = format!("{}\n{}", M::info().model_identifier, instance::describe(M::variables()));
+    // The enumeration types too: FMI 3.0 reads their variables with another function (Int64).
+    let enums: String = M::variables()
+        .iter()
+        .filter_map(|v| v.enumeration.map(|e| format!("{} enumeration {}\n", v.vr, e.name)))
+        .collect();
+    let text = format!("{}\n{}{enums}", M::info().model_identifier, instance::describe(M::variables()));
     let ns = uuid::Uuid::from_bytes(*b"quadftc-fmi2-cs!");
     format!("{{{}}}", uuid::Uuid::new_v5(&ns, text.as_bytes()).hyphenated())
 }

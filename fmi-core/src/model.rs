@@ -69,6 +69,33 @@ impl Type {
     }
 }
 
+/// One item of an [`Enumeration`]: its value, its name (an identifier, as GUI tools show it) and
+/// what it selects.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Item {
+    pub name: &'static str,
+    pub value: i32,
+    pub description: &'static str,
+}
+
+/// An enumeration type (FMI 2.0 SimpleType/Enumeration, FMI 3.0 EnumerationType): an Integer
+/// variable that selects a mode declares one, so tools show the items' names. The items'
+/// values are consecutive and ascending ([`crate::xml::check_table`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Enumeration {
+    /// The type's name in TypeDefinitions (unique among the types and the variables).
+    pub name: &'static str,
+    pub description: &'static str,
+    pub items: &'static [Item],
+}
+
+impl Enumeration {
+    /// The item of value `x`.
+    pub fn item(&self, x: i32) -> Option<&'static Item> {
+        self.items.iter().find(|i| i.value == x)
+    }
+}
+
 /// A start value, of the variable's base type.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Start {
@@ -132,10 +159,47 @@ pub struct Variable {
     pub initial_dependencies: Option<&'static [u32]>,
     /// Initial unknowns: the kind of each of `initial_dependencies` (dependent or constant).
     pub initial_dependencies_kind: Option<&'static [DependencyKind]>,
+    /// Integers that select a mode: the enumeration type (FMI 2.0 reads and writes them as
+    /// Integer, FMI 3.0 as Int64; the store keeps them with the Integers).
+    pub enumeration: Option<&'static Enumeration>,
+    /// Reals: the unit tools show the value in (a DisplayUnit of the unit in
+    /// [`crate::units::DISPLAY_UNITS`]); by default deg for rad and deg/s for rad/s.
+    pub display_unit: Option<&'static str>,
+    /// What the description (one line for a tool's dialog) leaves out: written to
+    /// documentation/index.html only.
+    pub details: Option<&'static str>,
 }
 
 const fn real(unit: &'static str) -> Type {
     Type::Real { unit, min: None, max: None }
+}
+
+/// The default display unit of `unit` (angles and angular rates in degrees).
+const fn default_display(unit: &'static str) -> Option<&'static str> {
+    let mut k = 0;
+    while k < crate::units::DISPLAY_UNITS.len() {
+        let (u, d, _) = crate::units::DISPLAY_UNITS[k];
+        if const_str_eq(u, unit) {
+            return Some(d);
+        }
+        k += 1;
+    }
+    None
+}
+
+const fn const_str_eq(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
 }
 
 impl Variable {
@@ -154,6 +218,9 @@ impl Variable {
             dependencies_kind: None,
             initial_dependencies: None,
             initial_dependencies_kind: None,
+            enumeration: None,
+            display_unit: default_display(unit),
+            details: None,
         }
     }
     /// A continuous Real output, computed by the model (initial = calculated, no start).
@@ -171,6 +238,9 @@ impl Variable {
             dependencies_kind: None,
             initial_dependencies: None,
             initial_dependencies_kind: None,
+            enumeration: None,
+            display_unit: default_display(unit),
+            details: None,
         }
     }
     /// A discrete output of another base type (Integer, Boolean or String).
@@ -188,6 +258,9 @@ impl Variable {
             dependencies_kind: None,
             initial_dependencies: None,
             initial_dependencies_kind: None,
+            enumeration: None,
+            display_unit: None,
+            details: None,
         }
     }
     /// A fixed Real parameter (settable before fmi2ExitInitializationMode only).
@@ -211,6 +284,9 @@ impl Variable {
             dependencies_kind: None,
             initial_dependencies: None,
             initial_dependencies_kind: None,
+            enumeration: None,
+            display_unit: default_display(unit),
+            details: None,
         }
     }
     /// A fixed parameter of any base type.
@@ -234,6 +310,9 @@ impl Variable {
             dependencies_kind: None,
             initial_dependencies: None,
             initial_dependencies_kind: None,
+            enumeration: None,
+            display_unit: None,
+            details: None,
         }
     }
     /// Make a parameter tunable (settable at communication points).
@@ -262,6 +341,25 @@ impl Variable {
             Type::Integer { min, .. } => Type::Integer { min, max: Some(v as i32) },
             t => t,
         };
+        self
+    }
+
+    /// Makes an Integer an enumeration of type `e`; its range is the items'.
+    pub const fn enumeration(mut self, e: &'static Enumeration) -> Self {
+        let (first, last) = (e.items[0].value, e.items[e.items.len() - 1].value);
+        self.ty = Type::Integer { min: Some(first), max: Some(last) };
+        self.enumeration = Some(e);
+        self
+    }
+    /// The unit tools show a Real in (None: its unit).
+    pub const fn display_unit(mut self, d: Option<&'static str>) -> Self {
+        self.display_unit = d;
+        self
+    }
+
+    /// The details of the description, for the documentation.
+    pub const fn details(mut self, d: &'static str) -> Self {
+        self.details = Some(d);
         self
     }
 
@@ -365,6 +463,21 @@ pub struct ModelInfo {
     pub default_step: f64,
 }
 
+/// An FMI 3.0 terminal (terminalsAndIcons.xml): variables a tool connects as one, to the
+/// terminal of the same `kind` of another FMU, member by member (the member names are the
+/// variable names, so a pair of FMUs whose names match connects by terminal too).
+#[derive(Clone, Copy, Debug)]
+pub struct Terminal {
+    pub name: &'static str,
+    /// terminalKind: equal on the two sides of a connection.
+    pub kind: &'static str,
+    /// matchingRule: "plug" (every member on both sides) or "bus" (the members both have).
+    pub matching_rule: &'static str,
+    pub description: &'static str,
+    /// The variables, by name (variableKind signal, memberName the variable's name).
+    pub members: &'static [&'static str],
+}
+
 /// A model error: the message becomes the log line, the call returns fmi2Error.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelError(pub String);
@@ -466,6 +579,10 @@ impl Store {
 pub trait Model: Clone + Send + Serialize + for<'de> Deserialize<'de> + 'static {
     fn info() -> &'static ModelInfo;
     fn variables() -> &'static [Variable];
+    /// The FMI 3.0 terminals (none by default: no terminalsAndIcons.xml).
+    fn terminals() -> &'static [Terminal] {
+        &[]
+    }
     /// A model as after fmi2Instantiate (fmi2Reset builds a new one).
     fn new() -> Self;
     /// Computes everything derived from parameters and the current inputs, including the initial

@@ -24,6 +24,17 @@ pub const UNITS: &[(&str, [i8; 4])] = &[
     ("N.s2/m2", [1, -1, 0, 0]),
 ];
 
+/// Display units: (unit, display unit, factor), value in the display unit = factor * value
+/// (FMI 2.0 and 3.0 DisplayUnit, offset 0). Angles and angular rates are computed in rad and
+/// rad/s and shown in degrees, as GUI tools' users read them.
+pub const DISPLAY_UNITS: &[(&str, &str, f64)] =
+    &[("rad", "deg", 180.0 / std::f64::consts::PI), ("rad/s", "deg/s", 180.0 / std::f64::consts::PI)];
+
 pub fn exponents(name: &str) -> Option<[i8; 4]> {
     UNITS.iter().find(|(n, _)| *n == name).map(|(_, e)| *e)
+}
+
+/// The display units of `unit` (name, factor).
+pub fn display_units(unit: &str) -> impl Iterator<Item = (&'static str, f64)> + '_ {
+    DISPLAY_UNITS.iter().filter(move |(u, _, _)| *u == unit).map(|(_, d, f)| (*d, *f))
 }

@@ -1,14 +1,16 @@
 //! What the modelDescription.xml of both standards shares, written from the model's variable
-//! table with quick-xml: the skeleton (root, CoSimulation, UnitDefinitions, LogCategories,
+//! table with quick-xml: the skeleton (root, CoSimulation, UnitDefinitions, TypeDefinitions, LogCategories,
 //! DefaultExperiment, the ModelVariables and ModelStructure elements), the attribute texts, the
 //! table checks, and the documentation page. The output is deterministic (no generation date),
 //! so the committed copies can be compared byte for byte.
 
 pub use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
-use quick_xml::Writer;
+pub use quick_xml::Writer;
 
 use crate::logging::STANDARD_CATEGORIES;
-use crate::model::{Causality, DependencyKind, Initial, Model, ModelInfo, Start, Type, Variability, Variable};
+use crate::model::{
+    Causality, DependencyKind, Enumeration, Initial, Model, ModelInfo, Start, Type, Variability, Variable,
+};
 use crate::units;
 
 /// A Real as the shortest text that reads back to the same f64.
@@ -40,6 +42,10 @@ pub fn variability(v: Variability) -> &'static str {
     }
 }
 
+/// The longest description (characters): a tool's dialog shows it on one line; the details
+/// go to the documentation ([`Variable::details`]).
+pub const MAX_DESCRIPTION: usize = 100;
+
 /// Checks the table against the spec's legal combinations (section 2.2.7); Err names the variable.
 pub fn check_table<M: Model>() -> Result<(), String> {
     let vars = M::variables();
@@ -50,6 +56,23 @@ pub fn check_table<M: Model>() -> Result<(), String> {
         }
         if v.description.is_empty() {
             return Err(format!("variable {} has no description", v.name));
+        }
+        let n = v.description.chars().count();
+        if n > MAX_DESCRIPTION {
+            return Err(format!(
+                "variable {}: its description has {n} characters, more than {MAX_DESCRIPTION} (move the rest to details)",
+                v.name
+            ));
+        }
+        check_enumeration(vars, v)?;
+        if let Some(d) = v.display_unit {
+            let unit = match v.ty {
+                Type::Real { unit, .. } => unit,
+                _ => return Err(format!("variable {}: a display unit, but it is not a Real", v.name)),
+            };
+            if !units::display_units(unit).any(|(n, _)| n == d) {
+                return Err(format!("variable {}: display unit {d} is not one of unit {unit}'s", v.name));
+            }
         }
         if let Type::Real { unit, .. } = v.ty {
             if units::exponents(unit).is_none() {
@@ -115,6 +138,80 @@ pub fn check_table<M: Model>() -> Result<(), String> {
         )?;
     }
     Ok(())
+}
+
+/// An enumeration's rules: on an Integer with the items' range, items consecutive from the first
+/// with unique names, the start an item, the type's name not a variable's and one definition
+/// per name.
+fn check_enumeration(vars: &[Variable], v: &Variable) -> Result<(), String> {
+    let Some(e) = v.enumeration else { return Ok(()) };
+    let err = |m: String| Err(format!("variable {}, enumeration {}: {m}", v.name, e.name));
+    if e.items.is_empty() {
+        return err("no items".into());
+    }
+    for (k, item) in e.items.iter().enumerate() {
+        if item.value != e.items[0].value + k as i32 {
+            return err(format!("item {} has value {}; the values must be consecutive", item.name, item.value));
+        }
+        if e.items[..k].iter().any(|i| i.name == item.name) || item.name.is_empty() || item.description.is_empty() {
+            return err(format!("item {:?}: names unique and not empty, each with a description", item.name));
+        }
+    }
+    let (first, last) = (e.items[0].value, e.items[e.items.len() - 1].value);
+    if v.ty != (Type::Integer { min: Some(first), max: Some(last) }) {
+        return err("not an Integer with the items' range (use Variable::enumeration)".into());
+    }
+    if let Some(Start::Integer(x)) = v.start {
+        if e.item(x).is_none() {
+            return err(format!("the start value {x} is no item"));
+        }
+    }
+    if vars.iter().any(|u| u.name == e.name) {
+        return err("a variable has the type's name".into());
+    }
+    if vars.iter().any(|u| u.enumeration.is_some_and(|f| f.name == e.name && f != e)) {
+        return err("two different types of this name".into());
+    }
+    Ok(())
+}
+
+/// The enumeration types `vars` use, once each, in the order of their first use.
+pub fn enumerations(vars: &[Variable]) -> Vec<&'static Enumeration> {
+    let mut out: Vec<&'static Enumeration> = vec![];
+    for e in vars.iter().filter_map(|v| v.enumeration) {
+        if !out.iter().any(|f| f.name == e.name) {
+            out.push(e);
+        }
+    }
+    out
+}
+
+/// TypeDefinitions with the enumeration types of `vars` (none: no element): FMI 2.0 as
+/// SimpleType/Enumeration, FMI 3.0 (`fmi3`) as EnumerationType, with the same Items.
+pub fn type_definitions(w: &mut XmlWriter, vars: &[Variable], fmi3: bool) {
+    let types = enumerations(vars);
+    if types.is_empty() {
+        return;
+    }
+    ev(w, Event::Start(BytesStart::new("TypeDefinitions")));
+    for e in types {
+        let attrs = [("name", e.name), ("description", e.description)];
+        let outer = if fmi3 { "EnumerationType" } else { "SimpleType" };
+        ev(w, Event::Start(BytesStart::new(outer).with_attributes(attrs)));
+        if !fmi3 {
+            ev(w, Event::Start(BytesStart::new("Enumeration")));
+        }
+        for i in e.items {
+            let value = i.value.to_string();
+            let item = [("name", i.name), ("value", value.as_str()), ("description", i.description)];
+            ev(w, Event::Empty(BytesStart::new("Item").with_attributes(item)));
+        }
+        if !fmi3 {
+            ev(w, Event::End(BytesEnd::new("Enumeration")));
+        }
+        ev(w, Event::End(BytesEnd::new(outer)));
+    }
+    ev(w, Event::End(BytesEnd::new("TypeDefinitions")));
 }
 
 /// The dependencies attribute texts: the knowns `deps` as the standard names them (`key`:
@@ -213,6 +310,16 @@ pub fn unit_definitions(w: &mut Writer<Vec<u8>>, vars: &[Variable]) {
                 }
             }
             ev(w, Event::Empty(base));
+            // The display units a variable of this unit names.
+            for (d, factor) in units::display_units(name) {
+                if vars
+                    .iter()
+                    .any(|v| matches!(v.ty, Type::Real { unit, .. } if unit == *name) && v.display_unit == Some(d))
+                {
+                    let f = g(factor);
+                    ev(w, Event::Empty(BytesStart::new("DisplayUnit").with_attributes([("name", d), ("factor", &f)])));
+                }
+            }
             ev(w, Event::End(BytesEnd::new("Unit")));
         }
         ev(w, Event::End(BytesEnd::new("UnitDefinitions")));
@@ -253,9 +360,17 @@ pub fn variable_attributes(e: &mut BytesStart, v: &Variable) {
 /// The type attributes of `v` (unit, min, max) and its start value unless a String (FMI 2.0
 /// writes it as an attribute, FMI 3.0 as a child element), in this order.
 pub fn type_attributes(t: &mut BytesStart, v: &Variable) {
+    if let Some(e) = v.enumeration {
+        // The range is the type's.
+        t.push_attribute(("declaredType", e.name));
+    }
     match v.ty {
+        Type::Integer { .. } if v.enumeration.is_some() => {}
         Type::Real { unit, min, max } => {
             t.push_attribute(("unit", unit));
+            if let Some(d) = v.display_unit {
+                t.push_attribute(("displayUnit", d));
+            }
             if let Some(m) = min {
                 t.push_attribute(("min", g(m).as_str()));
             }
@@ -301,7 +416,7 @@ pub fn ev(w: &mut XmlWriter, e: Event) {
 }
 
 /// The modelDescription.xml skeleton of both standards, in their schemas' element order:
-/// the root, CoSimulation, UnitDefinitions, LogCategories, DefaultExperiment, then
+/// the root, CoSimulation, UnitDefinitions, TypeDefinitions, LogCategories, DefaultExperiment, then
 /// ModelVariables and ModelStructure with the standard's elements (`variables`, `structure`).
 /// `vars` are the variables the file lists (for the units). Deterministic (no date).
 pub fn model_description_skeleton<M: Model>(
@@ -328,6 +443,7 @@ pub fn model_description_skeleton<M: Model>(
     cs.extend_attributes(h.co_simulation.iter().copied());
     ev(&mut w, Event::Empty(cs));
     unit_definitions(&mut w, vars);
+    type_definitions(&mut w, vars, h.fmi_version != "2.0");
     log_categories(&mut w, info);
     ev(
         &mut w,
@@ -367,8 +483,10 @@ fn esc(s: &str) -> String {
     quick_xml::escape::escape(s).into_owned()
 }
 
-/// documentation/index.html: the model's description and a table of every variable, for a standard (`FMI 2.0`, `FMI 3.0`), with the FMU's
-/// identity (`GUID ..`, `instantiationToken ..`, HTML) and the standard's name of each type.
+/// documentation/index.html: the model's description, `extra_html` (how to connect and run it),
+/// a table of every variable (its details below its description) and the enumeration types with
+/// their items, for a standard (`FMI 2.0`, `FMI 3.0`), with the FMU's identity (`GUID ..`,
+/// `instantiationToken ..`, HTML) and the standard's name of each type.
 pub fn documentation_html_for<M: Model>(
     extra_html: &str,
     standard: &str,
@@ -380,8 +498,10 @@ pub fn documentation_html_for<M: Model>(
     for v in M::variables() {
         let (unit, range) = match v.ty {
             Type::Real { unit, min, max } => {
-                (unit.to_string(), format!("{} .. {}", min.map(g).unwrap_or_default(), max.map(g).unwrap_or_default()))
+                let shown = v.display_unit.map(|d| format!("{unit} (shown in {d})")).unwrap_or(unit.to_string());
+                (shown, format!("{} .. {}", min.map(g).unwrap_or_default(), max.map(g).unwrap_or_default()))
             }
+            Type::Integer { .. } if v.enumeration.is_some() => (String::new(), String::new()),
             Type::Integer { min, max } => (
                 String::new(),
                 format!(
@@ -394,21 +514,32 @@ pub fn documentation_html_for<M: Model>(
         };
         let start = match v.start {
             Some(Start::Real(x)) => g(x),
-            Some(Start::Integer(x)) => x.to_string(),
+            Some(Start::Integer(x)) => match v.enumeration.and_then(|e| e.item(x)) {
+                Some(i) => format!("{x} ({})", i.name),
+                None => x.to_string(),
+            },
             Some(Start::Boolean(x)) => x.to_string(),
             Some(Start::String(x)) => format!("\"{}\"", esc(x)),
             None => String::new(),
         };
         let range = if range.trim() == ".." { String::new() } else { format!(" [{range}]") };
+        let ty = match v.enumeration {
+            Some(e) => format!("{} <a href=\"#{n}\">{n}</a>", esc(&type_name(v)), n = esc(e.name)),
+            None => esc(&type_name(v)),
+        };
+        let desc = match v.details {
+            Some(d) => format!("{}<br><small>{}</small>", esc(v.description), esc(d)),
+            None => esc(v.description),
+        };
         let cells = [
             format!("<code>{}</code>", esc(v.name)),
             v.vr.to_string(),
-            type_name(v),
+            ty,
             causality(v.causality).to_string(),
             variability(v.variability).to_string(),
             esc(&unit),
             esc(&format!("{start}{range}")),
-            esc(v.description),
+            desc,
         ];
         rows.push_str("<tr>");
         for c in cells {
@@ -416,15 +547,53 @@ pub fn documentation_html_for<M: Model>(
         }
         rows.push_str("</tr>\n");
     }
+    let mut types = String::new();
+    for e in enumerations(M::variables()) {
+        types.push_str(&format!(
+            "<h3 id=\"{n}\">{n}</h3>\n<p>{}</p>\n<table><tr><th>value</th><th>item</th>",
+            esc(e.description),
+            n = esc(e.name)
+        ));
+        types.push_str("<th>description</th></tr>\n");
+        for i in e.items {
+            types.push_str(&format!(
+                "<tr><td>{}</td><td><code>{}</code></td><td>{}</td></tr>\n",
+                i.value,
+                esc(i.name),
+                esc(i.description)
+            ));
+        }
+        types.push_str("</table>\n");
+    }
+    if !types.is_empty() {
+        types = format!("<h2>Enumerations</h2>\n{types}");
+    }
+    let mut terminals = String::new();
+    for t in M::terminals() {
+        let members = t.members.iter().map(|m| format!("<code>{}</code>", esc(m))).collect::<Vec<_>>().join(" ");
+        terminals.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{members}</td></tr>\n",
+            esc(t.name),
+            esc(t.kind),
+            esc(t.description)
+        ));
+    }
+    if !terminals.is_empty() {
+        terminals = format!(
+            "<h2>Terminals</h2>\n<p>The groups a tool connects as one (FMI 3.0: terminalsAndIcons.xml): to the \
+             terminal of the same kind of another FMU, member by member.</p>\n<table><tr><th>terminal</th>\
+             <th>kind</th><th>description</th><th>members</th></tr>\n{terminals}</table>\n"
+        );
+    }
     format!(
         concat!(
             "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{id}</title>\n<style>",
             "body{{font-family:sans-serif;max-width:70em;margin:auto}}",
-            "td,th{{border-bottom:1px solid #ccc;padding:2px 6px;text-align:left}}</style></head>\n",
+            "td,th{{border-bottom:1px solid #ccc;padding:2px 6px;text-align:left;vertical-align:top}}</style></head>\n",
             "<body><h1>{name}</h1>\n<p>{desc}</p>\n<p>{standard} Co-Simulation, modelIdentifier <code>{id}</code>, ",
-            "{identity}. Default experiment: {start} s to {stop} s, step {step} s.</p>\n{extra}\n",
+            "{identity}. Default experiment: {start} s to {stop} s, step {step} s.</p>\n{extra}\n{terminals}",
             "<h2>Variables</h2>\n<table><tr><th>name</th><th>vr</th><th>type</th><th>causality</th>",
-            "<th>variability</th><th>unit</th><th>start</th><th>description</th></tr>\n{rows}</table>\n",
+            "<th>variability</th><th>unit</th><th>start</th><th>description</th></tr>\n{rows}</table>\n{types}",
             "</body></html>\n"
         ),
         id = esc(info.model_identifier),
@@ -437,6 +606,8 @@ pub fn documentation_html_for<M: Model>(
         step = g(info.default_step),
         extra = extra_html,
         rows = rows,
+        types = types,
+        terminals = terminals,
     )
 }
 

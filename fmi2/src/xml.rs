@@ -46,13 +46,23 @@ fn scalar_variables(w: &mut XmlWriter, vars: &[Variable]) {
         let mut sv = BytesStart::new("ScalarVariable");
         variable_attributes(&mut sv, v);
         ev(w, Event::Start(sv));
-        let mut t = BytesStart::new(v.ty.name());
+        let mut t = BytesStart::new(type_name(v));
         type_attributes(&mut t, v);
         if let Some(Start::String(x)) = v.start {
             t.push_attribute(("start", x));
         }
         ev(w, Event::Empty(t));
         ev(w, Event::End(BytesEnd::new("ScalarVariable")));
+    }
+}
+
+/// The FMI 2.0 type element of `v`: Enumeration for an enumeration (read and written as an
+/// Integer), else its base type's.
+pub fn type_name(v: &Variable) -> &'static str {
+    if v.enumeration.is_some() {
+        "Enumeration"
+    } else {
+        v.ty.name()
     }
 }
 
@@ -89,7 +99,7 @@ fn model_structure(w: &mut XmlWriter, vars: &[Variable]) {
 /// documentation/index.html: the model's description and a table of every variable.
 pub fn documentation_html<M: Model>(extra_html: &str) -> String {
     let id = format!("GUID <code>{}</code>", crate::guid_of::<M>());
-    documentation_html_for::<M>(extra_html, "FMI 2.0", &id, |v| v.ty.name().to_string())
+    documentation_html_for::<M>(extra_html, "FMI 2.0", &id, |v| type_name(v).to_string())
 }
 
 /// Writes `<dir>/<modelIdentifier>/modelDescription.xml` and `documentation/index.html`, the

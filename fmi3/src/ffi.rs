@@ -231,6 +231,7 @@ macro_rules! getter {
 
 getter!(get_float64, "fmi3GetFloat64", sys::fmi3Float64, get_float64);
 getter!(get_int32, "fmi3GetInt32", sys::fmi3Int32, get_int32);
+getter!(get_int64, "fmi3GetInt64", sys::fmi3Int64, get_int64);
 getter!(get_boolean, "fmi3GetBoolean", sys::fmi3Boolean, get_boolean);
 
 macro_rules! setter {
@@ -259,6 +260,7 @@ macro_rules! setter {
 
 setter!(set_float64, "fmi3SetFloat64", sys::fmi3Float64, |inst, vrs, vals| inst.set_float64(vrs, vals));
 setter!(set_int32, "fmi3SetInt32", sys::fmi3Int32, |inst, vrs, vals| inst.set_int32(vrs, vals));
+setter!(set_int64, "fmi3SetInt64", sys::fmi3Int64, |inst, vrs, vals| inst.set_int64(vrs, vals));
 // The bools are read as bytes: a C importer may pass values other than 0 and 1, which are not
 // valid Rust bools; the instance refuses them.
 setter!(set_boolean, "fmi3SetBoolean", u8, |inst, vrs, vals| inst.set_boolean_bytes(vrs, vals));

@@ -62,7 +62,24 @@ impl Ty {
             Ty::Clock => "Clock",
         }
     }
-    /// The FMI 3.0 type of a table variable.
+    /// The FMI 3.0 access type of a table variable: an enumeration is read and written with
+    /// fmi3GetInt64 and fmi3SetInt64 (FMI 3.0 section 2.4.7.4), whatever the store keeps.
+    pub fn of_var(v: &Variable) -> Ty {
+        if v.enumeration.is_some() {
+            Ty::Int64
+        } else {
+            Ty::of(&v.ty)
+        }
+    }
+    /// The FMI 3.0 element of a table variable: Enumeration, or its type's name.
+    pub fn element(v: &Variable) -> &'static str {
+        if v.enumeration.is_some() {
+            "Enumeration"
+        } else {
+            Ty::of(&v.ty).name()
+        }
+    }
+    /// The FMI 3.0 type of a base type (an Integer is an Int32).
     pub fn of(t: &Type) -> Ty {
         match t {
             Type::Real { .. } => Ty::Float64,
@@ -267,7 +284,7 @@ impl<M: Model> Instance<M> {
         let f = if set { Func::SetVariable } else { Func::GetVariable };
         self.core.guarded(f, name, |c| {
             if let Some(&vr) = vrs.first() {
-                let t = c.variable(vr).map(|v| (v.name, Ty::of(&v.ty)));
+                let t = c.variable(vr).map(|v| (v.name, Ty::of_var(v)));
                 let t = t.or((Some(vr) == c.time_vr()).then_some(("time", Ty::Float64)));
                 return Err(match t {
                     None => format!("value reference {vr} is unknown"),
@@ -287,9 +304,17 @@ impl<M: Model> Instance<M> {
     }
     pub fn get_int32(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), Error> {
         self.core.guarded(Func::GetVariable, "fmi3GetInt32", |c| {
-            c.lookup(vrs, 1)?;
+            lookup_integers(c, vrs, Ty::Int32)?;
             n_values(vrs, out.len())?;
             c.get_looked_up(vrs, |k, s, vr| out[k] = s.integers[vr])
+        })
+    }
+    /// fmi3GetInt64: the enumerations (no variable is an Int64).
+    pub fn get_int64(&mut self, vrs: &[u32], out: &mut [i64]) -> Result<(), Error> {
+        self.core.guarded(Func::GetVariable, "fmi3GetInt64", |c| {
+            lookup_integers(c, vrs, Ty::Int64)?;
+            n_values(vrs, out.len())?;
+            c.get_looked_up(vrs, |k, s, vr| out[k] = i64::from(s.integers[vr]))
         })
     }
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), Error> {
@@ -325,9 +350,25 @@ impl<M: Model> Instance<M> {
     }
     pub fn set_int32(&mut self, vrs: &[u32], vals: &[i32]) -> Result<(), Error> {
         self.core.guarded(Func::SetVariable, "fmi3SetInt32", |c| {
-            c.lookup(vrs, 1)?;
+            lookup_integers(c, vrs, Ty::Int32)?;
             n_values(vrs, vals.len())?;
             c.set_integers(vrs, vals)
+        })
+    }
+    /// fmi3SetInt64: the enumerations; a value beyond i32 is outside every item's range and
+    /// refused as the core refuses one outside [min, max].
+    pub fn set_int64(&mut self, vrs: &[u32], vals: &[i64]) -> Result<(), Error> {
+        self.core.guarded(Func::SetVariable, "fmi3SetInt64", |c| {
+            lookup_integers(c, vrs, Ty::Int64)?;
+            n_values(vrs, vals.len())?;
+            let mut narrow = Vec::with_capacity(vals.len());
+            for (k, &x) in vals.iter().enumerate() {
+                let v = c.variable(vrs[k]).expect("looked up");
+                narrow.push(i32::try_from(x).map_err(|_| {
+                    format!("variable {} (value reference {}): the value {x} is outside its items", v.name, v.vr)
+                })?);
+            }
+            c.set_integers(vrs, &narrow)
         })
     }
     pub fn set_boolean(&mut self, vrs: &[u32], vals: &[bool]) -> Result<(), Error> {
@@ -440,6 +481,20 @@ impl<M: Model> Instance<M> {
     pub(crate) fn refuse(&mut self, func: Func, name: &'static str, why: String) -> Result<(), Error> {
         self.core.guarded(func, name, |_| Err(why))
     }
+}
+
+/// The core's lookup of Integer slots, and each an Int32 (`ty`) or an enumeration (Int64) as the
+/// function asks: the store keeps both with the Integers, FMI 3.0 reads them with two functions.
+fn lookup_integers<M: Model>(c: &Core<M>, vrs: &[u32], ty: Ty) -> Result<(), String> {
+    for &vr in vrs {
+        if let Some(v) = c.variable(vr) {
+            let t = Ty::of_var(v);
+            if t != ty {
+                return Err(format!("value reference {vr} ({}) is a {}, not a {}", v.name, Ty::element(v), ty.name()));
+            }
+        }
+    }
+    c.lookup(vrs, 1)
 }
 
 /// The variables of the FMI 3.0 interface: the table, then the independent variable.

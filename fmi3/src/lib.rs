@@ -162,6 +162,15 @@ macro_rules! export_fmu3 {
                     nv: usize,
                 ) -> fmi3Status
                     = i::get_int32::<$m>(c, vr, n, v, nv);
+                // The enumerations (FMI 3.0 reads them as Int64).
+                fn fmi3GetInt64(
+                    c: fmi3Instance,
+                    vr: *const fmi3ValueReference,
+                    n: usize,
+                    v: *mut fmi3Int64,
+                    nv: usize,
+                ) -> fmi3Status
+                    = i::get_int64::<$m>(c, vr, n, v, nv);
                 fn fmi3GetBoolean(
                     c: fmi3Instance,
                     vr: *const fmi3ValueReference,
@@ -194,6 +203,14 @@ macro_rules! export_fmu3 {
                     nv: usize,
                 ) -> fmi3Status
                     = i::set_int32::<$m>(c, vr, n, v, nv);
+                fn fmi3SetInt64(
+                    c: fmi3Instance,
+                    vr: *const fmi3ValueReference,
+                    n: usize,
+                    v: *const fmi3Int64,
+                    nv: usize,
+                ) -> fmi3Status
+                    = i::set_int64::<$m>(c, vr, n, v, nv);
                 // bools are read as bytes (see ffi::set_boolean).
                 fn fmi3SetBoolean(
                     c: fmi3Instance,
@@ -218,7 +235,6 @@ macro_rules! export_fmu3 {
             $crate::__fmi3_other_type!($m, fmi3GetInt16, false, Int16, *mut fmi3Int16);
             $crate::__fmi3_other_type!($m, fmi3GetUInt16, false, UInt16, *mut fmi3UInt16);
             $crate::__fmi3_other_type!($m, fmi3GetUInt32, false, UInt32, *mut fmi3UInt32);
-            $crate::__fmi3_other_type!($m, fmi3GetInt64, false, Int64, *mut fmi3Int64);
             $crate::__fmi3_other_type!($m, fmi3GetUInt64, false, UInt64, *mut fmi3UInt64);
             $crate::__fmi3_other_type!($m, fmi3SetFloat32, true, Float32, *const fmi3Float32);
             $crate::__fmi3_other_type!($m, fmi3SetInt8, true, Int8, *const fmi3Int8);
@@ -226,7 +242,6 @@ macro_rules! export_fmu3 {
             $crate::__fmi3_other_type!($m, fmi3SetInt16, true, Int16, *const fmi3Int16);
             $crate::__fmi3_other_type!($m, fmi3SetUInt16, true, UInt16, *const fmi3UInt16);
             $crate::__fmi3_other_type!($m, fmi3SetUInt32, true, UInt32, *const fmi3UInt32);
-            $crate::__fmi3_other_type!($m, fmi3SetInt64, true, Int64, *const fmi3Int64);
             $crate::__fmi3_other_type!($m, fmi3SetUInt64, true, UInt64, *const fmi3UInt64);
             $crate::__core::entry_points! {
                 fn fmi3GetBinary(

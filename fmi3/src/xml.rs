@@ -2,7 +2,7 @@
 //! core's skeleton (fmi_core::xml), which writes everything the two standards share.
 //!
 //! What FMI 3.0 writes differently: `instantiationToken` for `guid`; one element per variable
-//! named by its type (Float64, Int32, Boolean, String with a `<Start value=..>` child); the
+//! named by its type (Float64, Int32, Enumeration, Boolean, String with a `<Start value=..>` child); the
 //! independent variable `time`, which FMI 3.0 requires; ModelStructure `Output` /
 //! `InitialUnknown` elements that name value references, and dependencies as value references.
 
@@ -10,7 +10,7 @@ use fmi_core::xml::{
     check_table, declared_dependencies, dependency_text, documentation_html_for, ev, model_description_skeleton,
     type_attributes, variable_attributes, BytesEnd, BytesStart, Event, Header, XmlWriter,
 };
-use fmi_core::{Causality, Model, Start, Variable};
+use fmi_core::{Causality, Model, Start, Terminal, Variable};
 
 use crate::instance::{instantiation_token, variables_with_time, Ty};
 
@@ -53,7 +53,7 @@ pub fn model_description<M: Model>() -> String {
 
 fn typed_variables(w: &mut XmlWriter, vars: &[Variable]) {
     for v in vars {
-        let mut e = BytesStart::new(Ty::of(&v.ty).name());
+        let mut e = BytesStart::new(Ty::element(v));
         variable_attributes(&mut e, v);
         type_attributes(&mut e, v);
         // A String's start value is a child element in FMI 3.0.
@@ -92,12 +92,87 @@ fn model_structure<M: Model>(w: &mut XmlWriter) {
 /// the FMI 3.0 type names (the independent variable `time` is the standard's, not listed).
 pub fn documentation_html<M: Model>(extra_html: &str) -> String {
     let id = format!("instantiationToken <code>{}</code>", instantiation_token::<M>());
-    documentation_html_for::<M>(extra_html, "FMI 3.0", &id, |v| Ty::of(&v.ty).name().to_string())
+    documentation_html_for::<M>(extra_html, "FMI 3.0", &id, |v| Ty::element(v).to_string())
 }
 
-/// Writes `<dir>/fmi3/<modelIdentifier>/modelDescription.xml` and `documentation/index.html`,
-/// which `cargo xtask fmu` zips with the binary into the FMI 3.0 FMU.
+/// Checks the model's terminals: names unique, a known matching rule, members that are inputs,
+/// outputs or parameters of the table (the standard's rule for signals), each once.
+pub fn check_terminals<M: Model>() -> Result<(), String> {
+    let terminals = M::terminals();
+    for (k, t) in terminals.iter().enumerate() {
+        if terminals[..k].iter().any(|u| u.name == t.name) {
+            return Err(format!("terminal {} is declared twice", t.name));
+        }
+        if !matches!(t.matching_rule, "plug" | "bus" | "sequence") || t.members.is_empty() {
+            return Err(format!(
+                "terminal {}: matching rule {:?}, {} members",
+                t.name,
+                t.matching_rule,
+                t.members.len()
+            ));
+        }
+        for (j, m) in t.members.iter().enumerate() {
+            let Some(v) = M::variables().iter().find(|v| v.name == *m) else {
+                return Err(format!("terminal {}: no variable {m}", t.name));
+            };
+            let signal = matches!(
+                v.causality,
+                Causality::Input | Causality::Output | Causality::Parameter | Causality::CalculatedParameter
+            );
+            if !signal || t.members[..j].contains(m) {
+                return Err(format!("terminal {}: {m} is listed twice or is no input, output or parameter", t.name));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// terminalsAndIcons/terminalsAndIcons.xml (FMI 3.0 section 2.4.9): the icon's place and the
+/// model's terminals, each member a signal named as its variable.
+pub fn terminals_and_icons<M: Model>() -> String {
+    check_terminals::<M>().expect("a terminal breaks an FMI 3.0 rule");
+    let mut w = fmi_core::xml::Writer::new_with_indent(Vec::new(), b' ', 2);
+    ev(&mut w, Event::Decl(fmi_core::xml::BytesDecl::new("1.0", Some("UTF-8"), None)));
+    ev(&mut w, Event::Start(BytesStart::new("fmiTerminalsAndIcons").with_attributes([("fmiVersion", "3.0")])));
+    // The default coordinate system; the icon (icon.png beside this file) fills it.
+    ev(&mut w, Event::Start(BytesStart::new("GraphicalRepresentation")));
+    let corners = [("x1", "-100"), ("y1", "-100"), ("x2", "100"), ("y2", "100")];
+    let mut cs = BytesStart::new("CoordinateSystem").with_attributes(corners);
+    cs.push_attribute(("suggestedScalingFactorTo_mm", "0.1"));
+    ev(&mut w, Event::Empty(cs));
+    ev(&mut w, Event::Empty(BytesStart::new("Icon").with_attributes(corners)));
+    ev(&mut w, Event::End(BytesEnd::new("GraphicalRepresentation")));
+    ev(&mut w, Event::Start(BytesStart::new("Terminals")));
+    for t in M::terminals() {
+        terminal(&mut w, t);
+    }
+    ev(&mut w, Event::End(BytesEnd::new("Terminals")));
+    ev(&mut w, Event::End(BytesEnd::new("fmiTerminalsAndIcons")));
+    let mut s = String::from_utf8(w.into_inner()).expect("UTF-8");
+    s.push('\n');
+    s
+}
+
+fn terminal(w: &mut XmlWriter, t: &Terminal) {
+    let attrs =
+        [("name", t.name), ("matchingRule", t.matching_rule), ("terminalKind", t.kind), ("description", t.description)];
+    ev(w, Event::Start(BytesStart::new("Terminal").with_attributes(attrs)));
+    for m in t.members {
+        let member = [("variableKind", "signal"), ("memberName", *m), ("variableName", *m)];
+        ev(w, Event::Empty(BytesStart::new("TerminalMemberVariable").with_attributes(member)));
+    }
+    ev(w, Event::End(BytesEnd::new("Terminal")));
+}
+
+/// Writes `<dir>/fmi3/<modelIdentifier>/modelDescription.xml`, `documentation/index.html` and,
+/// for a model with terminals, `terminalsAndIcons/terminalsAndIcons.xml`, which `cargo xtask
+/// fmu` zips with the binary into the FMI 3.0 FMU.
 pub fn write_stage<M: Model>(dir: &std::path::Path, extra_html: &str) -> std::io::Result<()> {
     let d = dir.join("fmi3").join(M::info().model_identifier);
-    fmi_core::xml::write_stage_files(&d, &model_description::<M>(), &documentation_html::<M>(extra_html))
+    fmi_core::xml::write_stage_files(&d, &model_description::<M>(), &documentation_html::<M>(extra_html))?;
+    if M::terminals().is_empty() {
+        return Ok(());
+    }
+    std::fs::create_dir_all(d.join("terminalsAndIcons"))?;
+    std::fs::write(d.join("terminalsAndIcons/terminalsAndIcons.xml"), terminals_and_icons::<M>())
 }

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="quadftc" guid="{18d1bc04-1d55-5562-aeb8-0cd48a9872ae}" description="Quadcopter fault diagnosis (adaptive sliding-mode Thau observer) and fault-tolerant control (adaptive sliding-mode attitude control with RBF, PID position control, reconfiguration after a total rotor loss) after Nguyen &amp; Hong, Energies 2019, 12(6), 1139" author="quadftc developers" version="0.1.0" generationTool="quadftc fmi2-cs" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="2.0" modelName="quadftc" guid="{b448daa3-d708-5b21-a6fe-cbf78dcc2964}" description="Quadcopter fault diagnosis (adaptive sliding-mode Thau observer) and fault-tolerant control (adaptive sliding-mode attitude control with RBF, PID position control, reconfiguration after a total rotor loss) after Nguyen &amp; Hong, Energies 2019, 12(6), 1139" author="quadftc developers" version="0.1.0" generationTool="quadftc fmi2-cs" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="quadftc" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -25,9 +25,11 @@
     </Unit>
     <Unit name="rad">
       <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
     </Unit>
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="deg/s" factor="57.29577951308232"/>
     </Unit>
     <Unit name="rad/s2">
       <BaseUnit s="-2" rad="1"/>
@@ -60,6 +62,28 @@
       <BaseUnit kg="1" s="-1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="FtcState" description="The fault-tolerant control&apos;s state">
+      <Enumeration>
+        <Item name="healthy" value="0" description="No fault handled (healthy, or a fault only reported)"/>
+        <Item name="four_rotors" value="1" description="Four-rotor mode: a partly failed rotor capped at what it gives, yaw given up first"/>
+        <Item name="reconfigured" value="2" description="Reconfigured: the spin mode, or eq. (56)"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="FtcMode" description="What the controller does once a rotor is diagnosed as failed">
+      <Enumeration>
+        <Item name="off" value="0" description="No reconfiguration: the fault is only reported"/>
+        <Item name="paper_eq56" value="1" description="The paper&apos;s eq. (56); it needs negative thrust (thrust_limits = false on both FMUs)"/>
+        <Item name="physical" value="2" description="Physical FTC: four rotors while they hold the vehicle, else the spin mode"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="BodyRatesSource" description="Where the controller takes the body rates p, q, r from">
+      <Enumeration>
+        <Item name="inputs" value="0" description="The inputs p, q, r"/>
+        <Item name="euler" value="1" description="Derived from the Euler angles and their rates"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events: initialization, mode switches, terminations"/>
     <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
@@ -73,27 +97,27 @@
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="phi" valueReference="0" description="Roll angle (ZYX Euler)" causality="input" variability="continuous">
-      <Real unit="rad" start="0"/>
+      <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="theta" valueReference="1" description="Pitch angle" causality="input" variability="continuous">
-      <Real unit="rad" start="0"/>
+      <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="psi" valueReference="2" description="Yaw angle (continuous)" causality="input" variability="continuous">
-      <Real unit="rad" start="0"/>
+      <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="phi_dot" valueReference="3" description="Roll angle rate" causality="input" variability="continuous">
-      <Real unit="rad/s" start="0"/>
+      <Real unit="rad/s" displayUnit="deg/s" start="0"/>
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable name="theta_dot" valueReference="4" description="Pitch angle rate" causality="input" variability="continuous">
-      <Real unit="rad/s" start="0"/>
+      <Real unit="rad/s" displayUnit="deg/s" start="0"/>
     </ScalarVariable>
     <!-- index 6 -->
     <ScalarVariable name="psi_dot" valueReference="5" description="Yaw angle rate" causality="input" variability="continuous">
-      <Real unit="rad/s" start="0"/>
+      <Real unit="rad/s" displayUnit="deg/s" start="0"/>
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="x" valueReference="6" description="Position x" causality="input" variability="continuous">
@@ -121,15 +145,15 @@
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="p" valueReference="12" description="Body rate about body x (used by the physical FTC mode)" causality="input" variability="continuous">
-      <Real unit="rad/s" start="0"/>
+      <Real unit="rad/s" displayUnit="deg/s" start="0"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="q" valueReference="13" description="Body rate about body y" causality="input" variability="continuous">
-      <Real unit="rad/s" start="0"/>
+      <Real unit="rad/s" displayUnit="deg/s" start="0"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="r" valueReference="14" description="Body rate about body z" causality="input" variability="continuous">
-      <Real unit="rad/s" start="0"/>
+      <Real unit="rad/s" displayUnit="deg/s" start="0"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="x_ref" valueReference="15" description="Reference x" causality="input" variability="continuous">
@@ -145,7 +169,7 @@
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable name="psi_ref" valueReference="18" description="Reference yaw" causality="input" variability="continuous">
-      <Real unit="rad" start="0"/>
+      <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
     <!-- index 20 -->
     <ScalarVariable name="x_ref_dot" valueReference="19" description="Feed-forward: reference velocity x" causality="input" variability="continuous">
@@ -205,11 +229,11 @@
     </ScalarVariable>
     <!-- index 34 -->
     <ScalarVariable name="phi_ref" valueReference="33" description="Roll set-point of eq. (55)" causality="output" variability="continuous">
-      <Real unit="rad"/>
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 35 -->
     <ScalarVariable name="theta_ref" valueReference="34" description="Pitch set-point of eq. (55)" causality="output" variability="continuous">
-      <Real unit="rad"/>
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 36 -->
     <ScalarVariable name="f_o_1" valueReference="35" description="Estimated lost thrust of rotor 1 (eq. 5)" causality="output" variability="continuous">
@@ -268,11 +292,11 @@
       <Boolean/>
     </ScalarVariable>
     <!-- index 50 -->
-    <ScalarVariable name="ftc_state" valueReference="49" description="0: healthy (or only reported); 1: four-rotor mode, a partially failed rotor capped at what it gives, yaw given up first; 2: reconfigured (spin mode, or eq. 56)" causality="output" variability="discrete">
-      <Integer min="0" max="2"/>
+    <ScalarVariable name="ftc_state" valueReference="49" description="State of the fault-tolerant control: healthy, four-rotor mode or reconfigured" causality="output" variability="discrete">
+      <Enumeration declaredType="FtcState"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="loe_1" valueReference="50" description="Loss of effectiveness of rotor 1 from the observer&apos;s torque channels (single-fault hypothesis; partial-loss rule)" causality="output" variability="continuous">
+    <ScalarVariable name="loe_1" valueReference="50" description="Loss of effectiveness of rotor 1 from the observer&apos;s torque channels" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 52 -->
@@ -308,8 +332,8 @@
       <Real unit="s" min="1e-5" max="0.1" start="0.001"/>
     </ScalarVariable>
     <!-- index 60 -->
-    <ScalarVariable name="ftc_mode" valueReference="59" description="0: no reconfiguration; 1: the paper&apos;s eq. (56) (needs negative thrust); 2: physical FTC, the vehicle spins and its thrust axis is steered" causality="parameter" variability="fixed">
-      <Integer min="0" max="2" start="2"/>
+    <ScalarVariable name="ftc_mode" valueReference="59" description="Reconfiguration after a diagnosed rotor failure: off, the paper&apos;s eq. (56) or physical" causality="parameter" variability="fixed">
+      <Enumeration declaredType="FtcMode" start="2"/>
     </ScalarVariable>
     <!-- index 61 -->
     <ScalarVariable name="F_max" valueReference="60" description="Thrust ceiling per rotor (match the plant&apos;s)" causality="parameter" variability="fixed">
@@ -320,8 +344,8 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 63 -->
-    <ScalarVariable name="body_rates_source" valueReference="62" description="0: the inputs p, q, r; 1: derived from the Euler angles and rates" causality="parameter" variability="fixed">
-      <Integer min="0" max="1" start="0"/>
+    <ScalarVariable name="body_rates_source" valueReference="62" description="Body rates from the inputs p, q, r or derived from the Euler angles and rates" causality="parameter" variability="fixed">
+      <Enumeration declaredType="BodyRatesSource" start="0"/>
     </ScalarVariable>
     <!-- index 64 -->
     <ScalarVariable name="d_T" valueReference="63" description="Threshold of the fault indicators (eq. 30) on the estimated loss of effectiveness" causality="parameter" variability="tunable">
@@ -417,7 +441,7 @@
     </ScalarVariable>
     <!-- index 87 -->
     <ScalarVariable name="smc_layer" valueReference="86" description="Boundary layer of sat(s) (Remark 3)" causality="parameter" variability="tunable">
-      <Real unit="rad/s" min="0" start="0.5"/>
+      <Real unit="rad/s" displayUnit="deg/s" min="0" start="0.5"/>
     </ScalarVariable>
     <!-- index 88 -->
     <ScalarVariable name="Gamma_max" valueReference="87" description="Bound of the adaptive switching gain" causality="parameter" variability="tunable">
@@ -469,7 +493,7 @@
     </ScalarVariable>
     <!-- index 100 -->
     <ScalarVariable name="tilt_max" valueReference="99" description="Largest tilt the position loop asks for" causality="parameter" variability="tunable">
-      <Real unit="rad" min="0" max="1.4" start="0.5"/>
+      <Real unit="rad" displayUnit="deg" min="0" max="1.4" start="0.5"/>
     </ScalarVariable>
     <!-- index 101 -->
     <ScalarVariable name="filter_wn" valueReference="100" description="Natural frequency of the attitude set-point filter" causality="parameter" variability="tunable">
@@ -488,7 +512,7 @@
       <Real unit="1" min="1e-12" start="100"/>
     </ScalarVariable>
     <!-- index 105 -->
-    <ScalarVariable name="opposite_fraction" valueReference="104" description="ftc_mode 2: largest thrust of the rotor opposite the failed one, as a fraction of its neighbours&apos; mean: the tilted spin (0: stopped)" causality="parameter" variability="fixed">
+    <ScalarVariable name="opposite_fraction" valueReference="104" description="ftc_mode 2: thrust of the rotor opposite the failed one, share of its neighbours&apos; (0: stopped)" causality="parameter" variability="fixed">
       <Real unit="1" min="0" max="1" start="0"/>
     </ScalarVariable>
     <!-- index 106 -->
@@ -504,35 +528,35 @@
       <Integer min="1" max="10" start="1"/>
     </ScalarVariable>
     <!-- index 109 -->
-    <ScalarVariable name="motor_tau" valueReference="108" description="Time constant of the rotors&apos; first-order lag: set it to your plant&apos;s motor time constant. Every loop then uses the modelled produced thrust, and the spin-mode LQR is designed with the rotors&apos; states (0: not told; with thrust_limits the spin mode is then designed for 10 ms and the diagnosis allows for 20 ms)" causality="parameter" variability="fixed">
+    <ScalarVariable name="motor_tau" valueReference="108" description="Time constant of the rotors&apos; first-order lag: set it to your plant&apos;s (0: not told)" causality="parameter" variability="fixed">
       <Real unit="s" min="0" max="1" start="0"/>
     </ScalarVariable>
     <!-- index 110 -->
-    <ScalarVariable name="rotor_reaction" valueReference="109" description="The plant&apos;s rotors give the body the reaction torque -J_m dOmega/dt of their speed changes, as real rotors do: the observer models it and the yaw command is shaped for it. Set false for a plant without it (the paper&apos;s eq. 1)" causality="parameter" variability="fixed">
+    <ScalarVariable name="rotor_reaction" valueReference="109" description="The plant&apos;s rotors give the body their reaction torque -J_m dOmega/dt (false: the paper&apos;s eq. 1)" causality="parameter" variability="fixed">
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 111 -->
-    <ScalarVariable name="comm_step" valueReference="110" description="The master&apos;s communication step, if longer than Ts (e.g. 0.02): the spin-mode LQR is designed for a loop sampled at it with one step of delay (0: Ts)" causality="parameter" variability="fixed">
+    <ScalarVariable name="comm_step" valueReference="110" description="The master&apos;s communication step if longer than Ts, for the spin-mode design (0: Ts)" causality="parameter" variability="fixed">
       <Real unit="s" min="0" max="0.1" start="0"/>
     </ScalarVariable>
     <!-- index 112 -->
-    <ScalarVariable name="spin_aug_q_rate" valueReference="111" description="ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): LQR weight on the body rates p, q" causality="parameter" variability="fixed">
+    <ScalarVariable name="spin_aug_q_rate" valueReference="111" description="ftc_mode 2, lag design: LQR weight on the body rates p, q" causality="parameter" variability="fixed">
       <Real unit="1" min="0" start="1"/>
     </ScalarVariable>
     <!-- index 113 -->
-    <ScalarVariable name="spin_aug_q_dir" valueReference="112" description="ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): LQR weight on the thrust-direction error" causality="parameter" variability="fixed">
+    <ScalarVariable name="spin_aug_q_dir" valueReference="112" description="ftc_mode 2, lag design: LQR weight on the thrust-direction error" causality="parameter" variability="fixed">
       <Real unit="1" min="0" start="300"/>
     </ScalarVariable>
     <!-- index 114 -->
-    <ScalarVariable name="spin_aug_r_torque" valueReference="113" description="ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): LQR weight on the torque, with a lag told (motor_tau 0: 100)" causality="parameter" variability="fixed">
+    <ScalarVariable name="spin_aug_r_torque" valueReference="113" description="ftc_mode 2, lag design: LQR weight on the torque (motor_tau 0: 100)" causality="parameter" variability="fixed">
       <Real unit="1" min="1e-12" start="300"/>
     </ScalarVariable>
     <!-- index 115 -->
-    <ScalarVariable name="spin_aug_r_min" valueReference="114" description="ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): below this yaw rate the spin-mode gain of this rate is used, with a lag told (motor_tau 0: 5 rad/s)" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.1" max="40" start="5.5"/>
+    <ScalarVariable name="spin_aug_r_min" valueReference="114" description="ftc_mode 2, lag design: below this yaw rate, the gain of this rate (motor_tau 0: 5 rad/s)" causality="parameter" variability="fixed">
+      <Real unit="rad/s" displayUnit="deg/s" min="0.1" max="40" start="5.5"/>
     </ScalarVariable>
     <!-- index 116 -->
-    <ScalarVariable name="spin_boost" valueReference="115" description="ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): for this long after the switch the two remaining rotors give at least spin_boost_thrust (their torque first)" causality="parameter" variability="tunable">
+    <ScalarVariable name="spin_boost" valueReference="115" description="ftc_mode 2, lag design: time after the switch the two rotors give at least spin_boost_thrust" causality="parameter" variability="tunable">
       <Real unit="s" min="0" start="0.2"/>
     </ScalarVariable>
     <!-- index 117 -->
@@ -540,11 +564,11 @@
       <Real unit="1" min="0" start="1.25"/>
     </ScalarVariable>
     <!-- index 118 -->
-    <ScalarVariable name="partial_losses" valueReference="117" description="ftc_mode 2 with thrust limits: a partially failed rotor keeps working, capped at what it still gives (four-rotor mode); the spin mode only when what remains cannot hold the vehicle" causality="parameter" variability="fixed">
+    <ScalarVariable name="partial_losses" valueReference="117" description="ftc_mode 2 with limits: a partly failed rotor flies on, capped (four-rotor mode)" causality="parameter" variability="fixed">
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 119 -->
-    <ScalarVariable name="partial_level" valueReference="118" description="Partial-loss rule: flag a rotor whose loss of effectiveness from the torque channels (loe_i) exceeds this for partial_time" causality="parameter" variability="tunable">
+    <ScalarVariable name="partial_level" valueReference="118" description="Partial-loss rule: flag a rotor whose loe_i exceeds this for partial_time" causality="parameter" variability="tunable">
       <Real unit="1" min="0" start="0.3"/>
     </ScalarVariable>
     <!-- index 120 -->
@@ -552,7 +576,7 @@
       <Real unit="s" min="0" start="0.01"/>
     </ScalarVariable>
     <!-- index 121 -->
-    <ScalarVariable name="partial_margin" valueReference="120" description="Four-rotor mode holds while 2 F_max (1 + eta) &gt;= (1 + partial_margin) m g, eta the remaining effectiveness" causality="parameter" variability="tunable">
+    <ScalarVariable name="partial_margin" valueReference="120" description="Four-rotor mode holds while 2 F_max (1 + eta) &gt;= (1 + partial_margin) m g" causality="parameter" variability="tunable">
       <Real unit="1" min="0" start="0.2"/>
     </ScalarVariable>
     <!-- index 122 -->
@@ -560,7 +584,7 @@
       <Real unit="1" min="0" max="1" start="0.2"/>
     </ScalarVariable>
     <!-- index 123 -->
-    <ScalarVariable name="total_level" valueReference="122" description="A d_T flag with loe_i at least this (1 ms steps; 0.95 at longer ones) is a total loss: the spin mode at once" causality="parameter" variability="tunable">
+    <ScalarVariable name="total_level" valueReference="122" description="A d_T flag with loe_i at least this is a total loss: the spin mode at once" causality="parameter" variability="tunable">
       <Real unit="1" min="0" start="1.2"/>
     </ScalarVariable>
     <!-- index 124 -->
@@ -572,15 +596,15 @@
       <Real unit="s" min="0" start="0.05"/>
     </ScalarVariable>
     <!-- index 126 -->
-    <ScalarVariable name="max_step_ticks" valueReference="125" description="Most controller ticks one fmi2DoStep may run (default: 1 hour at Ts = 1 ms); a longer step is refused with fmi2Error before any work" causality="parameter" variability="fixed">
+    <ScalarVariable name="max_step_ticks" valueReference="125" description="Most controller ticks one fmi2DoStep may run; a longer step is refused" causality="parameter" variability="fixed">
       <Integer min="1" start="3600000"/>
     </ScalarVariable>
     <!-- index 127 -->
     <ScalarVariable name="opposite_tilt_max" valueReference="126" description="ftc_mode 2: largest tilt of the spin axis in the body that the opposite rotor&apos;s share may ask for" causality="parameter" variability="fixed">
-      <Real unit="rad" min="0" max="1" start="0.1"/>
+      <Real unit="rad" displayUnit="deg" min="0" max="1" start="0.1"/>
     </ScalarVariable>
     <!-- index 128 -->
-    <ScalarVariable name="plan_window" valueReference="127" description="ftc_mode 2 with limits and motor_tau told: how long after the switch the transition is planned by rollout at a low thrust margin (0: the spin-mode law alone)" causality="parameter" variability="fixed">
+    <ScalarVariable name="plan_window" valueReference="127" description="ftc_mode 2, limits, motor_tau told: time after the switch the transition is planned (0: off)" causality="parameter" variability="fixed">
       <Real unit="s" min="0" start="2"/>
     </ScalarVariable>
     <!-- index 129 -->
@@ -588,16 +612,16 @@
       <Real unit="s" min="0" max="2" start="0.8"/>
     </ScalarVariable>
     <!-- index 130 -->
-    <ScalarVariable name="plan_margin" valueReference="129" description="Planned transition: only below this thrust margin, 2 F_max over the plant&apos;s weight as the altitude loop found it" causality="parameter" variability="fixed">
+    <ScalarVariable name="plan_margin" valueReference="129" description="Planned transition: only below this thrust margin (2 F_max over the weight)" causality="parameter" variability="fixed">
       <Real unit="1" min="0" start="1.3"/>
     </ScalarVariable>
     <!-- index 131 -->
-    <ScalarVariable name="spin_probe" valueReference="130" description="ftc_mode 2 with limits and partial_losses: the spin mode entered with nothing known of the failed rotor (a flag read as total) commands it this share of F_max for 0.25 s, reads from the body rates what it still gives and flies that with its opposite matched (0: off)" causality="parameter" variability="fixed">
+    <ScalarVariable name="spin_probe" valueReference="130" description="ftc_mode 2: share of F_max the failed rotor is probed with in the spin mode (0: off)" causality="parameter" variability="fixed">
       <Real unit="1" min="0" max="1" start="0.15"/>
     </ScalarVariable>
     <!-- index 132 -->
-    <ScalarVariable name="plan_tilt" valueReference="131" description="Planned transition: the largest tilt of the spin axis in the body of the tilted spin (the opposite rotor on) that the plan may enter where it predicts at least 2 cm less altitude error (0: never; no effect with opposite_fraction &gt; 0)" causality="parameter" variability="fixed">
-      <Real unit="rad" min="0" max="1" start="0.2"/>
+    <ScalarVariable name="plan_tilt" valueReference="131" description="Planned transition: largest tilt of the spin axis in the tilted spin (0: never)" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="deg" min="0" max="1" start="0.2"/>
     </ScalarVariable>
     <!-- index 133 -->
     <ScalarVariable name="m" valueReference="132" description="Mass" causality="parameter" variability="fixed">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="quadplant" guid="{8adccaf3-e165-57c5-9ae0-b82c17860390}" description="Quadcopter plant: the paper&apos;s model (Nguyen &amp; Hong 2019, eq. 1) or a rigid-body model, rotor limits, injectable faults, sensor noise, ground contact" author="quadftc developers" version="0.1.0" generationTool="quadftc fmi2-cs" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="2.0" modelName="quadplant" guid="{c8bc89bc-e00b-5fd9-863f-924b54e36d13}" description="Quadcopter plant: the paper&apos;s model (Nguyen &amp; Hong 2019, eq. 1) or a rigid-body model, rotor limits, injectable faults, sensor noise, ground contact" author="quadftc developers" version="0.1.0" generationTool="quadftc fmi2-cs" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="quadplant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -25,9 +25,11 @@
     </Unit>
     <Unit name="rad">
       <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
     </Unit>
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="deg/s" factor="57.29577951308232"/>
     </Unit>
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
@@ -48,6 +50,14 @@
       <BaseUnit kg="1" m="-1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="PlantModel" description="The equations of motion">
+      <Enumeration>
+        <Item name="paper_eq1" value="1" description="The paper&apos;s eq. (1)"/>
+        <Item name="rigid_body" value="2" description="Rigid body (the default)"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events: initialization, mode switches, terminations"/>
     <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
@@ -146,39 +156,39 @@
     </ScalarVariable>
     <!-- index 22 -->
     <ScalarVariable name="phi" valueReference="21" description="Roll angle (ZYX Euler)" causality="output" variability="continuous">
-      <Real unit="rad"/>
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 23 -->
     <ScalarVariable name="theta" valueReference="22" description="Pitch angle (ZYX Euler)" causality="output" variability="continuous">
-      <Real unit="rad"/>
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="psi" valueReference="23" description="Yaw angle (ZYX Euler), continuous: not wrapped to (-pi, pi]" causality="output" variability="continuous">
-      <Real unit="rad"/>
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="phi_dot" valueReference="24" description="Roll angle rate" causality="output" variability="continuous">
-      <Real unit="rad/s"/>
+      <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable name="theta_dot" valueReference="25" description="Pitch angle rate" causality="output" variability="continuous">
-      <Real unit="rad/s"/>
+      <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 27 -->
     <ScalarVariable name="psi_dot" valueReference="26" description="Yaw angle rate" causality="output" variability="continuous">
-      <Real unit="rad/s"/>
+      <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 28 -->
     <ScalarVariable name="p" valueReference="27" description="Body rate about body x" causality="output" variability="continuous">
-      <Real unit="rad/s"/>
+      <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 29 -->
     <ScalarVariable name="q" valueReference="28" description="Body rate about body y" causality="output" variability="continuous">
-      <Real unit="rad/s"/>
+      <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 30 -->
     <ScalarVariable name="r" valueReference="29" description="Body rate about body z" causality="output" variability="continuous">
-      <Real unit="rad/s"/>
+      <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 31 -->
     <ScalarVariable name="F_1" valueReference="30" description="Thrust produced by rotor 1" causality="output" variability="continuous">
@@ -205,7 +215,7 @@
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="crashed" valueReference="36" description="A touchdown faster than crash_speed or tilted more than 60 degrees happened (latched; the flight ends: rotors stop, the vehicle stays down)" causality="output" variability="discrete">
+    <ScalarVariable name="crashed" valueReference="36" description="A crash: a touchdown faster than crash_speed or tilted more than 60 degrees (latched)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
     <!-- index 38 -->
@@ -225,15 +235,15 @@
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 42 -->
-    <ScalarVariable name="model" valueReference="41" description="Equations of motion: 1 = the paper&apos;s eq. (1), 2 = rigid body (default)" causality="parameter" variability="fixed">
-      <Integer min="1" max="2" start="2"/>
+    <ScalarVariable name="model" valueReference="41" description="Equations of motion: the paper&apos;s eq. (1) or rigid body (default)" causality="parameter" variability="fixed">
+      <Enumeration declaredType="PlantModel" start="2"/>
     </ScalarVariable>
     <!-- index 43 -->
     <ScalarVariable name="F_max" valueReference="42" description="Thrust ceiling per rotor (with thrust_limits)" causality="parameter" variability="fixed">
       <Real unit="N" min="0" start="3.985"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="thrust_limits" valueReference="43" description="true: 0 &lt;= F_i &lt;= F_max (physical); false: unbounded, thrust may be negative (the paper&apos;s idealisation)" causality="parameter" variability="fixed">
+    <ScalarVariable name="thrust_limits" valueReference="43" description="true: 0 &lt;= F_i &lt;= F_max (physical); false: unbounded, the paper&apos;s idealisation" causality="parameter" variability="fixed">
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 45 -->
@@ -241,7 +251,7 @@
       <Real unit="s" min="0" start="0"/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="rotor_reaction" valueReference="45" description="The reaction torque -J_m dOmega/dt of the rotors&apos; speed changes acts on the body about z (with motor_tau = 0 the speeds change within a sub-step and exchange the same momentum); false: the paper&apos;s eq. 1, without it" causality="parameter" variability="fixed">
+    <ScalarVariable name="rotor_reaction" valueReference="45" description="The rotors&apos; reaction torque -J_m dOmega/dt acts on the body about z (false: the paper&apos;s eq. 1)" causality="parameter" variability="fixed">
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 47 -->
@@ -270,7 +280,7 @@
     </ScalarVariable>
     <!-- index 53 -->
     <ScalarVariable name="psi0" valueReference="52" description="Initial yaw" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0"/>
+      <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
     <!-- index 54 -->
     <ScalarVariable name="ground" valueReference="53" description="Ground contact at z = 0" causality="parameter" variability="fixed">
@@ -282,11 +292,11 @@
     </ScalarVariable>
     <!-- index 56 -->
     <ScalarVariable name="noise_angle" valueReference="55" description="Sensor noise standard deviation on phi, theta, psi" causality="parameter" variability="fixed">
-      <Real unit="rad" min="0" start="0"/>
+      <Real unit="rad" displayUnit="deg" min="0" start="0"/>
     </ScalarVariable>
     <!-- index 57 -->
     <ScalarVariable name="noise_rate" valueReference="56" description="Sensor noise standard deviation on the Euler-angle rates and p, q, r" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0" start="0"/>
+      <Real unit="rad/s" displayUnit="deg/s" min="0" start="0"/>
     </ScalarVariable>
     <!-- index 58 -->
     <ScalarVariable name="noise_pos" valueReference="57" description="Sensor noise standard deviation on x, y, z" causality="parameter" variability="fixed">
@@ -301,7 +311,7 @@
       <Integer min="0" start="1"/>
     </ScalarVariable>
     <!-- index 61 -->
-    <ScalarVariable name="max_substeps" valueReference="60" description="Most RK4 sub-steps one fmi2DoStep may take (default: 1 hour of 1 ms sub-steps); a longer step is refused with fmi2Error before any work" causality="parameter" variability="fixed">
+    <ScalarVariable name="max_substeps" valueReference="60" description="Most RK4 sub-steps one fmi2DoStep may take; a longer step is refused" causality="parameter" variability="fixed">
       <Integer min="1" start="3600000"/>
     </ScalarVariable>
     <!-- index 62 -->
@@ -310,7 +320,7 @@
     </ScalarVariable>
     <!-- index 63 -->
     <ScalarVariable name="wind_from" valueReference="62" description="Azimuth the mean wind blows from, about +z from +x" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0"/>
+      <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
     <!-- index 64 -->
     <ScalarVariable name="wind_shear" valueReference="63" description="The mean wind follows the MIL-F-8785C log profile with altitude" causality="parameter" variability="fixed">
@@ -342,11 +352,11 @@
     </ScalarVariable>
     <!-- index 71 -->
     <ScalarVariable name="gust_from" valueReference="70" description="1-cosine gust: azimuth it blows from" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0"/>
+      <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
     <!-- index 72 -->
     <ScalarVariable name="gust_elevation" valueReference="71" description="1-cosine gust: angle above the horizontal (pi/2: updraft)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0"/>
+      <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
     <!-- index 73 -->
     <ScalarVariable name="gust_start" valueReference="72" description="1-cosine gust: start time (a time of the simulation, like fault_time)" causality="parameter" variability="fixed">

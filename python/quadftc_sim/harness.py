@@ -102,7 +102,7 @@ class Slave:
         v = self.vars[name]
         if v.type == "Real":
             self.call("setReal", [v.valueReference], [float(value)])
-        elif v.type == "Integer":
+        elif v.type in ("Integer", "Enumeration"):  # FMI 2.0: an enumeration is an Integer
             self.call("setInteger", [v.valueReference], [int(value)])
         elif v.type == "Boolean":
             self.call("setBoolean", [v.valueReference], [bool(value)])
@@ -111,7 +111,8 @@ class Slave:
 
     def get(self, name: str):
         v = self.vars[name]
-        getter = {"Real": "getReal", "Integer": "getInteger", "Boolean": "getBoolean", "String": "getString"}[v.type]
+        getter = {"Real": "getReal", "Integer": "getInteger", "Enumeration": "getInteger", "Boolean": "getBoolean",
+                  "String": "getString"}[v.type]
         value = self.call(getter, [v.valueReference])[0]
         if v.type == "Boolean":
             return bool(value)
@@ -166,8 +167,9 @@ class CoSim:
         # Recording: one getter call per FMU and base type.
         self._rec_calls = []
         for slave in (ctrl, plant):
-            for typ, getter in (("Real", "getReal"), ("Integer", "getInteger"), ("Boolean", "getBoolean")):
-                names = [n for s2, n in self.rec if s2 is slave and slave.vars[n].type == typ]
+            for typs, getter in ((("Real",), "getReal"), (("Integer", "Enumeration"), "getInteger"),
+                                 (("Boolean",), "getBoolean")):
+                names = [n for s2, n in self.rec if s2 is slave and slave.vars[n].type in typs]
                 if names:
                     self._rec_calls.append((slave, getter, [slave.vars[n].valueReference for n in names], names))
         self._rec_order = [n for _, _, _, names in self._rec_calls for n in names]

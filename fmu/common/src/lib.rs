@@ -3,7 +3,7 @@
 //! parameters of quad_model's descriptor table as FMU variables.
 #![forbid(unsafe_code)]
 
-use fmi_core::{Store, Variable};
+use fmi_core::{Store, Terminal, Variable};
 use quad_model::{Vehicle, VEHICLE_PARAMS};
 
 /// Declares an enum of value references and the table of variables in one list:
@@ -43,6 +43,41 @@ macro_rules! variable_table {
         ];
     };
 }
+
+/// The FMI 3.0 terminals the two FMUs connect by (the same kind and members on both sides): the
+/// plant's measurements to the controller's inputs of the same names, its commands back.
+pub const MEASUREMENTS: Terminal = Terminal {
+    name: "measurements",
+    kind: "org.quadftc.measurements",
+    matching_rule: "plug",
+    description: "The plant's measurements: position, velocity, Euler angles and rates, body rates",
+    members: &[
+        "x",
+        "y",
+        "z",
+        "x_dot",
+        "y_dot",
+        "z_dot",
+        "phi",
+        "theta",
+        "psi",
+        "phi_dot",
+        "theta_dot",
+        "psi_dot",
+        "p",
+        "q",
+        "r",
+    ],
+};
+
+/// The rotor thrust commands, controller to plant.
+pub const COMMANDS: Terminal = Terminal {
+    name: "commands",
+    kind: "org.quadftc.commands",
+    matching_rule: "plug",
+    description: "The rotor thrust commands F_cmd_1..4",
+    members: &["F_cmd_1", "F_cmd_2", "F_cmd_3", "F_cmd_4"],
+};
 
 /// The vehicle parameters (quad_model::VEHICLE_PARAMS) as fixed Real parameters with value
 /// references `first`.. `first + 14`: the same variables in both FMUs.

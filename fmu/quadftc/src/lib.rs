@@ -7,7 +7,9 @@
 #![forbid(unsafe_code)]
 
 use fmi_core::fmt::{Num, Time};
-use fmi_core::{Category, Log, Model, ModelError, ModelInfo, Start, Store, Type, Variable};
+use fmi_core::{
+    Category, Enumeration, Item, Log, Model, ModelError, ModelInfo, Start, Store, Terminal, Type, Variable,
+};
 use nalgebra::{Vector3, Vector4};
 use quad_control::control::spin::SpinWeights;
 use quad_control::control::{AsmcGains, PositionGains};
@@ -22,6 +24,75 @@ use serde::{Deserialize, Serialize};
 
 #[cfg(test)]
 mod tests;
+
+/// The FMI 3.0 terminals: the measurements in, the commands out (the plant's terminals of the
+/// same kinds), and the references a master sets.
+pub static TERMINALS: [Terminal; 3] = [
+    quad_fmu_common::MEASUREMENTS,
+    quad_fmu_common::COMMANDS,
+    Terminal {
+        name: "references",
+        kind: "org.quadftc.references",
+        matching_rule: "bus",
+        description: "Where to fly: the position and yaw references and their feed-forward derivatives",
+        members: &[
+            "x_ref",
+            "y_ref",
+            "z_ref",
+            "psi_ref",
+            "x_ref_dot",
+            "y_ref_dot",
+            "z_ref_dot",
+            "x_ref_ddot",
+            "y_ref_ddot",
+            "z_ref_ddot",
+        ],
+    },
+];
+
+/// ftc_mode's items (the values `config` reads).
+pub const FTC_MODE: Enumeration = Enumeration {
+    name: "FtcMode",
+    description: "What the controller does once a rotor is diagnosed as failed",
+    items: &[
+        Item { name: "off", value: 0, description: "No reconfiguration: the fault is only reported" },
+        Item {
+            name: "paper_eq56",
+            value: 1,
+            description: "The paper's eq. (56); it needs negative thrust (thrust_limits = false on both FMUs)",
+        },
+        Item {
+            name: "physical",
+            value: 2,
+            description: "Physical FTC: four rotors while they hold the vehicle, else the spin mode",
+        },
+    ],
+};
+
+/// body_rates_source's items.
+pub const BODY_RATES_SOURCE: Enumeration = Enumeration {
+    name: "BodyRatesSource",
+    description: "Where the controller takes the body rates p, q, r from",
+    items: &[
+        Item { name: "inputs", value: 0, description: "The inputs p, q, r" },
+        Item { name: "euler", value: 1, description: "Derived from the Euler angles and their rates" },
+    ],
+};
+
+/// ftc_state's items (the output `write_outputs` writes).
+pub const FTC_STATE: Enumeration = Enumeration {
+    name: "FtcState",
+    description: "The fault-tolerant control's state",
+    items: &[
+        Item { name: "healthy", value: 0, description: "No fault handled (healthy, or a fault only reported)" },
+        Item {
+            name: "four_rotors",
+            value: 1,
+            description: "Four-rotor mode: a partly failed rotor capped at what it gives, yaw given up first",
+        },
+        Item { name: "reconfigured", value: 2, description: "Reconfigured: the spin mode, or eq. (56)" },
+    ],
+};
 
 variable_table! { V, OWN;
     Phi = Variable::input("phi", Phi, "rad", "Roll angle (ZYX Euler)"),
@@ -92,16 +163,16 @@ variable_table! { V, OWN;
         "ftc_state",
         FtcState,
         Type::Integer { min: Some(0), max: Some(2) },
-        "0: healthy (or only reported); 1: four-rotor mode, a partially failed rotor capped at what it gives, yaw \
-         given up first; 2: reconfigured (spin mode, or eq. 56)"
-    ),
+        "State of the fault-tolerant control: healthy, four-rotor mode or reconfigured"
+    ).enumeration(&FTC_STATE),
     Loe1 = Variable::output(
         "loe_1",
         Loe1,
         "1",
-        "Loss of effectiveness of rotor 1 from the observer's torque channels (single-fault hypothesis; \
-         partial-loss rule)"
-    ),
+        "Loss of effectiveness of rotor 1 from the observer's torque channels"
+    )
+    .details("Loss of effectiveness of rotor 1 from the observer's torque channels (single-fault hypothesis; \
+         partial-loss rule)"),
     Loe2 = Variable::output("loe_2", Loe2, "1", "Loss of effectiveness of rotor 2 from the torque channels"),
     Loe3 = Variable::output("loe_3", Loe3, "1", "Loss of effectiveness of rotor 3 from the torque channels"),
     Loe4 = Variable::output("loe_4", Loe4, "1", "Loss of effectiveness of rotor 4 from the torque channels"),
@@ -121,9 +192,8 @@ variable_table! { V, OWN;
         FtcModeP,
         Type::Integer { min: Some(0), max: Some(2) },
         Start::Integer(2),
-        "0: no reconfiguration; 1: the paper's eq. (56) (needs negative thrust); 2: physical FTC, the vehicle \
-         spins and its thrust axis is steered"
-    ),
+        "Reconfiguration after a diagnosed rotor failure: off, the paper's eq. (56) or physical"
+    ).enumeration(&FTC_MODE),
     FMax = Variable::parameter("F_max", FMax, "N", 3.985, "Thrust ceiling per rotor (match the plant's)").min(0.0),
     ThrustLimits = Variable::typed_parameter(
         "thrust_limits",
@@ -137,8 +207,8 @@ variable_table! { V, OWN;
         BodyRatesSource,
         Type::Integer { min: Some(0), max: Some(1) },
         Start::Integer(0),
-        "0: the inputs p, q, r; 1: derived from the Euler angles and rates"
-    ),
+        "Body rates from the inputs p, q, r or derived from the Euler angles and rates"
+    ).enumeration(&BODY_RATES_SOURCE),
     DT = Variable::parameter(
         "d_T",
         DT,
@@ -296,7 +366,7 @@ variable_table! { V, OWN;
         "rad/s",
         20.0,
         "Natural frequency of the attitude set-point filter"
-    ).tunable().min(0.0),
+    ).tunable().min(0.0).display_unit(None),
     SpinQRate = Variable::parameter(
         "spin_q_rate",
         SpinQRate,
@@ -323,8 +393,9 @@ variable_table! { V, OWN;
         OppositeFraction,
         "1",
         0.0,
-        "ftc_mode 2: largest thrust of the rotor opposite the failed one, as a fraction of its neighbours' mean: the tilted spin (0: stopped)"
-    ).min(0.0).max(1.0),
+        "ftc_mode 2: thrust of the rotor opposite the failed one, share of its neighbours' (0: stopped)"
+    )
+    .details("ftc_mode 2: largest thrust of the rotor opposite the failed one, as a fraction of its neighbours' mean: the tilted spin (0: stopped)").min(0.0).max(1.0),
     LandAfterFault = Variable::typed_parameter(
         "land_after_fault",
         LandAfterFault,
@@ -351,65 +422,73 @@ variable_table! { V, OWN;
         MotorTau,
         "s",
         0.0,
-        "Time constant of the rotors' first-order lag: set it to your plant's motor time constant. Every loop then \
+        "Time constant of the rotors' first-order lag: set it to your plant's (0: not told)"
+    )
+    .details("Time constant of the rotors' first-order lag: set it to your plant's motor time constant. Every loop then \
          uses the modelled produced thrust, and the spin-mode LQR is designed with the rotors' states (0: not told; \
-         with thrust_limits the spin mode is then designed for 10 ms and the diagnosis allows for 20 ms)"
-    ).min(0.0).max(1.0),
+         with thrust_limits the spin mode is then designed for 10 ms and the diagnosis allows for 20 ms)").min(0.0).max(1.0),
     RotorReaction = Variable::typed_parameter(
         "rotor_reaction",
         RotorReaction,
         Type::Boolean,
         Start::Boolean(true),
-        "The plant's rotors give the body the reaction torque -J_m dOmega/dt of their speed changes, as real \
+        "The plant's rotors give the body their reaction torque -J_m dOmega/dt (false: the paper's eq. 1)"
+    )
+    .details("The plant's rotors give the body the reaction torque -J_m dOmega/dt of their speed changes, as real \
          rotors do: the observer models it and the yaw command is shaped for it. Set false for a plant without \
-         it (the paper's eq. 1)"
-    ),
+         it (the paper's eq. 1)"),
     CommStep = Variable::parameter(
         "comm_step",
         CommStep,
         "s",
         0.0,
-        "The master's communication step, if longer than Ts (e.g. 0.02): the spin-mode LQR is designed for a loop \
-         sampled at it with one step of delay (0: Ts)"
-    ).min(0.0).max(0.1),
+        "The master's communication step if longer than Ts, for the spin-mode design (0: Ts)"
+    )
+    .details("The master's communication step, if longer than Ts (e.g. 0.02): the spin-mode LQR is designed for a loop \
+         sampled at it with one step of delay (0: Ts)").min(0.0).max(0.1),
     SpinAugQRate = Variable::parameter(
         "spin_aug_q_rate",
         SpinAugQRate,
         "1",
         1.0,
-        "ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): LQR weight on the body rates p, q"
-    ).min(0.0),
+        "ftc_mode 2, lag design: LQR weight on the body rates p, q"
+    )
+    .details("ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): LQR weight on the body rates p, q").min(0.0),
     SpinAugQDir = Variable::parameter(
         "spin_aug_q_dir",
         SpinAugQDir,
         "1",
         300.0,
-        "ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): LQR weight on the thrust-direction error"
-    ).min(0.0),
+        "ftc_mode 2, lag design: LQR weight on the thrust-direction error"
+    )
+    .details("ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): LQR weight on the thrust-direction error").min(0.0),
     SpinAugRTorque = Variable::parameter(
         "spin_aug_r_torque",
         SpinAugRTorque,
         "1",
         300.0,
-        "ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): LQR weight on the torque, with a lag \
-         told (motor_tau 0: 100)"
-    ).min(1e-12),
+        "ftc_mode 2, lag design: LQR weight on the torque (motor_tau 0: 100)"
+    )
+    .details("ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): LQR weight on the torque, with a lag \
+         told (motor_tau 0: 100)").min(1e-12),
     SpinAugRMin = Variable::parameter(
         "spin_aug_r_min",
         SpinAugRMin,
         "rad/s",
         5.5,
-        "ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): below this yaw rate the spin-mode gain \
-         of this rate is used, with a lag told (motor_tau 0: 5 rad/s)"
-    ).min(0.1).max(40.0),
+        "ftc_mode 2, lag design: below this yaw rate, the gain of this rate (motor_tau 0: 5 rad/s)"
+    )
+    .details("ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): below this yaw rate the spin-mode gain \
+         of this rate is used, with a lag told (motor_tau 0: 5 rad/s)").min(0.1).max(40.0),
     SpinBoost = Variable::parameter(
         "spin_boost",
         SpinBoost,
         "s",
         0.2,
-        "ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): for this long after the switch the two \
-         remaining rotors give at least spin_boost_thrust (their torque first)"
-    ).tunable().min(0.0),
+        "ftc_mode 2, lag design: time after the switch the two rotors give at least spin_boost_thrust"
+    )
+    .details("ftc_mode 2, the lag design (thrust_limits, motor_tau or comm_step): for this long after the switch the two \
+         remaining rotors give at least spin_boost_thrust (their torque first)").tunable().min(0.0),
     SpinBoostThrust = Variable::parameter(
         "spin_boost_thrust",
         SpinBoostThrust,
@@ -422,17 +501,19 @@ variable_table! { V, OWN;
         PartialLosses,
         Type::Boolean,
         Start::Boolean(true),
-        "ftc_mode 2 with thrust limits: a partially failed rotor keeps working, capped at what it still gives \
-         (four-rotor mode); the spin mode only when what remains cannot hold the vehicle"
-    ),
+        "ftc_mode 2 with limits: a partly failed rotor flies on, capped (four-rotor mode)"
+    )
+    .details("ftc_mode 2 with thrust limits: a partially failed rotor keeps working, capped at what it still gives \
+         (four-rotor mode); the spin mode only when what remains cannot hold the vehicle"),
     PartialLevel = Variable::parameter(
         "partial_level",
         PartialLevel,
         "1",
         0.3,
-        "Partial-loss rule: flag a rotor whose loss of effectiveness from the torque channels (loe_i) exceeds this \
-         for partial_time"
-    ).tunable().min(0.0),
+        "Partial-loss rule: flag a rotor whose loe_i exceeds this for partial_time"
+    )
+    .details("Partial-loss rule: flag a rotor whose loss of effectiveness from the torque channels (loe_i) exceeds this \
+         for partial_time").tunable().min(0.0),
     PartialTime = Variable::parameter(
         "partial_time",
         PartialTime,
@@ -445,8 +526,9 @@ variable_table! { V, OWN;
         PartialMargin,
         "1",
         0.2,
-        "Four-rotor mode holds while 2 F_max (1 + eta) >= (1 + partial_margin) m g, eta the remaining effectiveness"
-    ).tunable().min(0.0),
+        "Four-rotor mode holds while 2 F_max (1 + eta) >= (1 + partial_margin) m g"
+    )
+    .details("Four-rotor mode holds while 2 F_max (1 + eta) >= (1 + partial_margin) m g, eta the remaining effectiveness").tunable().min(0.0),
     PartialEtaMin = Variable::parameter(
         "partial_eta_min",
         PartialEtaMin,
@@ -459,8 +541,9 @@ variable_table! { V, OWN;
         TotalLevel,
         "1",
         1.2,
-        "A d_T flag with loe_i at least this (1 ms steps; 0.95 at longer ones) is a total loss: the spin mode at once"
-    ).tunable().min(0.0),
+        "A d_T flag with loe_i at least this is a total loss: the spin mode at once"
+    )
+    .details("A d_T flag with loe_i at least this (1 ms steps; 0.95 at longer ones) is a total loss: the spin mode at once").tunable().min(0.0),
     EscalateTime = Variable::parameter(
         "escalate_time",
         EscalateTime,
@@ -480,9 +563,10 @@ variable_table! { V, OWN;
         MaxStepTicks,
         Type::Integer { min: Some(1), max: None },
         Start::Integer(3_600_000),
-        "Most controller ticks one fmi2DoStep may run (default: 1 hour at Ts = 1 ms); a longer step is refused \
-         with fmi2Error before any work"
-    ),
+        "Most controller ticks one fmi2DoStep may run; a longer step is refused"
+    )
+    .details("Most controller ticks one fmi2DoStep may run (default: 1 hour at Ts = 1 ms); a longer step is refused \
+         with fmi2Error before any work"),
     OppositeTiltMax = Variable::parameter(
         "opposite_tilt_max",
         OppositeTiltMax,
@@ -495,9 +579,10 @@ variable_table! { V, OWN;
         PlanWindow,
         "s",
         2.0,
-        "ftc_mode 2 with limits and motor_tau told: how long after the switch the transition is planned by \
-         rollout at a low thrust margin (0: the spin-mode law alone)"
-    ).min(0.0),
+        "ftc_mode 2, limits, motor_tau told: time after the switch the transition is planned (0: off)"
+    )
+    .details("ftc_mode 2 with limits and motor_tau told: how long after the switch the transition is planned by \
+         rollout at a low thrust margin (0: the spin-mode law alone)").min(0.0),
     PlanHorizon = Variable::parameter(
         "plan_horizon",
         PlanHorizon,
@@ -510,27 +595,30 @@ variable_table! { V, OWN;
         PlanMargin,
         "1",
         1.3,
-        "Planned transition: only below this thrust margin, 2 F_max over the plant's weight as the altitude \
-         loop found it"
-    ).min(0.0),
+        "Planned transition: only below this thrust margin (2 F_max over the weight)"
+    )
+    .details("Planned transition: only below this thrust margin, 2 F_max over the plant's weight as the altitude \
+         loop found it").min(0.0),
     SpinProbe = Variable::parameter(
         "spin_probe",
         SpinProbe,
         "1",
         0.15,
-        "ftc_mode 2 with limits and partial_losses: the spin mode entered with nothing known of the failed \
+        "ftc_mode 2: share of F_max the failed rotor is probed with in the spin mode (0: off)"
+    )
+    .details("ftc_mode 2 with limits and partial_losses: the spin mode entered with nothing known of the failed \
          rotor (a flag read as total) commands it this share of F_max for 0.25 s, reads from the body rates \
-         what it still gives and flies that with its opposite matched (0: off)"
-    ).min(0.0).max(1.0),
+         what it still gives and flies that with its opposite matched (0: off)").min(0.0).max(1.0),
     PlanTilt = Variable::parameter(
         "plan_tilt",
         PlanTilt,
         "rad",
         0.2,
-        "Planned transition: the largest tilt of the spin axis in the body of the tilted spin (the opposite \
+        "Planned transition: largest tilt of the spin axis in the tilted spin (0: never)"
+    )
+    .details("Planned transition: the largest tilt of the spin axis in the body of the tilted spin (the opposite \
          rotor on) that the plan may enter where it predicts at least 2 cm less altitude error (0: never; no \
-         effect with opposite_fraction > 0)"
-    ).min(0.0).max(1.0),
+         effect with opposite_fraction > 0)").min(0.0).max(1.0),
 }
 
 static TABLE: [Variable; V::COUNT + 15] = with_vehicle(OWN);
@@ -563,11 +651,24 @@ static INFO: ModelInfo = ModelInfo {
 const LOG_FDI: Category = Category::model(0);
 const LOG_FTC: Category = Category::model(1);
 
-pub const DOC_HTML: &str =
-    "<h2>Use</h2><p>Connect every plant output to the input of the same name (phi .. z_dot, p, q, r) \
-and F_cmd_1..F_cmd_4 to the plant's inputs. The controller ticks every Ts = 1 ms whatever the communication step; \
-inputs are held over a step. ftc_mode 1 is the paper's reconfiguration (eq. 56), which needs negative rotor thrust: \
-set thrust_limits = false on both FMUs to reproduce the paper.</p>";
+/// The documentation's "connect and run" section (the core adds the terminals, the variables and
+/// the enumerations from the tables); quickstart.png is packaged beside index.html.
+pub const DOC_HTML: &str = "<h2>Connect and run</h2>
+<p><img src=\"quickstart.png\" width=\"640\" alt=\"Position and rotor thrusts: rotor 2 lost at 10 s in hover\"><br>
+<small>Hover at 1 m, a total loss of rotor 2 at 10 s: the controller flags it 5 ms later and flies on the three \
+rotors left (position above, rotor thrusts below).</small></p>
+<ol><li>Connect every output of the plant quadplant.fmu to the input of the same name here (phi .. z_dot, p, q, r: \
+the terminal <code>measurements</code>) and the outputs F_cmd_1..F_cmd_4 to the plant's inputs of the same names \
+(the terminal <code>commands</code>). Without p, q, r set body_rates_source = euler.</li>
+<li>Set where to fly: z_ref (x_ref, y_ref, psi_ref; the terminal <code>references</code>), and on the plant its \
+start z0 = z_ref to start in hover.</li>
+<li>At each communication point set this FMU's inputs first, then read its commands: they answer the measurement \
+of the same point (direct feedthrough). Step 1 ms; for a longer step (up to 20 ms) set comm_step to it.</li>
+<li>Inject the fault on the plant (its input loss_2 = 1 at 10 s, or its parameters fault_rotor = 2, \
+fault_time = 10) and watch failed_rotor, ftc_state and fault_flag_1..4.</li></ol>
+<p>The controller ticks every Ts = 1 ms whatever the communication step; inputs are held over a step. \
+ftc_mode = paper_eq56 is the paper's reconfiguration (eq. 56), which needs negative rotor thrust: set \
+thrust_limits = false on both FMUs to reproduce the paper.</p>";
 
 fn v3(io: &Store, a: V, b: V, c: V) -> Vector3<f64> {
     Vector3::new(io.real(a), io.real(b), io.real(c))
@@ -796,6 +897,9 @@ impl Model for QuadFtc {
     }
     fn variables() -> &'static [Variable] {
         &VARIABLES
+    }
+    fn terminals() -> &'static [Terminal] {
+        &TERMINALS
     }
     fn new() -> Self {
         QuadFtc { ctrl: None, t0: 0.0, before: None, answered_with: Inputs::default(), gains: None }

@@ -2,6 +2,19 @@
 
 use super::*;
 
+/// GUI tools show a variable's description on one line of a dialog: every one (the vehicle's
+/// too) is at most fmi_core::xml::MAX_DESCRIPTION characters, the rest in its details.
+#[test]
+fn descriptions_fit_a_dialog() {
+    let long: Vec<String> = VARIABLES
+        .iter()
+        .filter(|v| v.description.chars().count() > fmi_core::xml::MAX_DESCRIPTION)
+        .map(|v| format!("{} ({})", v.name, v.description.chars().count()))
+        .collect();
+    assert!(long.is_empty(), "descriptions too long: {long:?}");
+    assert!(VARIABLES.iter().all(|v| !v.description.contains("  ")), "a line break left two spaces");
+}
+
 #[test]
 fn committed_model_description() {
     let md = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription.xml");
@@ -130,4 +143,48 @@ fn at_long_steps_the_rbf_adaptation_keeps_the_damping_the_switching_term_gives_i
     // 20 ms steps: c takes the whole delay margin, no switching term is left, and no adaptation.
     let (_, d) = gains_at(0.02, 0.0);
     assert!(d.gamma_max == 0.0 && d.alpha2 == 0.0, "{d:?}");
+}
+
+/// The mode parameters are enumerations: FMI 3.0 reads and writes them with fmi3GetInt64 and
+/// fmi3SetInt64 (and refuses fmi3GetInt32), FMI 2.0 with fmi2GetInteger; a value outside the
+/// items is refused in both (each refusal on an instance of its own: an error ends one).
+#[test]
+fn enumerations_are_int64_in_fmi3_and_integer_in_fmi2() {
+    let token = fmi3_cs::instance::instantiation_token::<QuadFtc>();
+    let fresh3 = || {
+        let mut i = fmi3_cs::Instance::<QuadFtc>::with_logger("c", &token, false, |_| {}).unwrap();
+        i.enter_initialization_mode(None, 0.0, None).unwrap();
+        i
+    };
+    let (mode, rotor) = ([V::FtcModeP as u32], [V::FailedRotor as u32]);
+    let mut i3 = fresh3();
+    let mut x = [0i64];
+    i3.get_int64(&mode, &mut x).unwrap();
+    assert_eq!(x, [2]);
+    i3.set_int64(&mode, &[1]).unwrap();
+    i3.get_int64(&mode, &mut x).unwrap();
+    assert_eq!(x, [1]);
+    // An Integer that is no enumeration stays an Int32.
+    i3.get_int32(&rotor, &mut [0]).unwrap();
+    i3.exit_initialization_mode().unwrap();
+    i3.get_int64(&[V::FtcState as u32], &mut x).unwrap();
+    assert_eq!(x, [0]);
+    assert!(fresh3().get_int32(&mode, &mut [0]).is_err());
+    assert!(fresh3().set_int32(&mode, &[1]).is_err());
+    assert!(fresh3().set_int64(&mode, &[3]).is_err());
+    assert!(fresh3().set_int64(&mode, &[i64::from(i32::MAX) + 1]).is_err());
+    assert!(fresh3().get_int64(&rotor, &mut x).is_err());
+
+    let guid = fmi2_cs::guid_of::<QuadFtc>();
+    let fresh2 = || {
+        let mut i = fmi2_cs::Instance::<QuadFtc>::instantiate("c", &guid, None, false, |_| {}).unwrap();
+        i.setup_experiment(None, 0.0, None).unwrap();
+        i.enter_initialization_mode().unwrap();
+        i
+    };
+    let mut y = [0i32];
+    fresh2().get_integer(&mode, &mut y).unwrap();
+    assert_eq!(y, [2]);
+    fresh2().set_integer(&mode, &[0]).unwrap();
+    assert!(fresh2().set_integer(&mode, &[3]).is_err());
 }

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="quadplant" instantiationToken="{8adccaf3-e165-57c5-9ae0-b82c17860390}" description="Quadcopter plant: the paper&apos;s model (Nguyen &amp; Hong 2019, eq. 1) or a rigid-body model, rotor limits, injectable faults, sensor noise, ground contact" author="quadftc developers" version="0.1.0" generationTool="quadftc fmi3-cs" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="quadplant" instantiationToken="{c8bc89bc-e00b-5fd9-863f-924b54e36d13}" description="Quadcopter plant: the paper&apos;s model (Nguyen &amp; Hong 2019, eq. 1) or a rigid-body model, rotor limits, injectable faults, sensor noise, ground contact" author="quadftc developers" version="0.1.0" generationTool="quadftc fmi3-cs" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="quadplant" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -25,9 +25,11 @@
     </Unit>
     <Unit name="rad">
       <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
     </Unit>
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="deg/s" factor="57.29577951308232"/>
     </Unit>
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
@@ -48,6 +50,12 @@
       <BaseUnit kg="1" m="-1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <EnumerationType name="PlantModel" description="The equations of motion">
+      <Item name="paper_eq1" value="1" description="The paper&apos;s eq. (1)"/>
+      <Item name="rigid_body" value="2" description="Rigid body (the default)"/>
+    </EnumerationType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events: initialization, mode switches, terminations"/>
     <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
@@ -81,48 +89,48 @@
     <Float64 name="x_dot" valueReference="18" description="Velocity x" causality="output" variability="continuous" unit="m/s"/>
     <Float64 name="y_dot" valueReference="19" description="Velocity y" causality="output" variability="continuous" unit="m/s"/>
     <Float64 name="z_dot" valueReference="20" description="Velocity z" causality="output" variability="continuous" unit="m/s"/>
-    <Float64 name="phi" valueReference="21" description="Roll angle (ZYX Euler)" causality="output" variability="continuous" unit="rad"/>
-    <Float64 name="theta" valueReference="22" description="Pitch angle (ZYX Euler)" causality="output" variability="continuous" unit="rad"/>
-    <Float64 name="psi" valueReference="23" description="Yaw angle (ZYX Euler), continuous: not wrapped to (-pi, pi]" causality="output" variability="continuous" unit="rad"/>
-    <Float64 name="phi_dot" valueReference="24" description="Roll angle rate" causality="output" variability="continuous" unit="rad/s"/>
-    <Float64 name="theta_dot" valueReference="25" description="Pitch angle rate" causality="output" variability="continuous" unit="rad/s"/>
-    <Float64 name="psi_dot" valueReference="26" description="Yaw angle rate" causality="output" variability="continuous" unit="rad/s"/>
-    <Float64 name="p" valueReference="27" description="Body rate about body x" causality="output" variability="continuous" unit="rad/s"/>
-    <Float64 name="q" valueReference="28" description="Body rate about body y" causality="output" variability="continuous" unit="rad/s"/>
-    <Float64 name="r" valueReference="29" description="Body rate about body z" causality="output" variability="continuous" unit="rad/s"/>
+    <Float64 name="phi" valueReference="21" description="Roll angle (ZYX Euler)" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
+    <Float64 name="theta" valueReference="22" description="Pitch angle (ZYX Euler)" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
+    <Float64 name="psi" valueReference="23" description="Yaw angle (ZYX Euler), continuous: not wrapped to (-pi, pi]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
+    <Float64 name="phi_dot" valueReference="24" description="Roll angle rate" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/s"/>
+    <Float64 name="theta_dot" valueReference="25" description="Pitch angle rate" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/s"/>
+    <Float64 name="psi_dot" valueReference="26" description="Yaw angle rate" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/s"/>
+    <Float64 name="p" valueReference="27" description="Body rate about body x" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/s"/>
+    <Float64 name="q" valueReference="28" description="Body rate about body y" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/s"/>
+    <Float64 name="r" valueReference="29" description="Body rate about body z" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/s"/>
     <Float64 name="F_1" valueReference="30" description="Thrust produced by rotor 1" causality="output" variability="continuous" unit="N"/>
     <Float64 name="F_2" valueReference="31" description="Thrust produced by rotor 2" causality="output" variability="continuous" unit="N"/>
     <Float64 name="F_3" valueReference="32" description="Thrust produced by rotor 3" causality="output" variability="continuous" unit="N"/>
     <Float64 name="F_4" valueReference="33" description="Thrust produced by rotor 4" causality="output" variability="continuous" unit="N"/>
     <Boolean name="on_ground" valueReference="34" description="The vehicle rests on the ground (z = 0)" causality="output" variability="discrete"/>
     <Float64 name="impact_speed" valueReference="35" description="Vertical speed at the last touchdown" causality="output" variability="continuous" unit="m/s"/>
-    <Boolean name="crashed" valueReference="36" description="A touchdown faster than crash_speed or tilted more than 60 degrees happened (latched; the flight ends: rotors stop, the vehicle stays down)" causality="output" variability="discrete"/>
+    <Boolean name="crashed" valueReference="36" description="A crash: a touchdown faster than crash_speed or tilted more than 60 degrees (latched)" causality="output" variability="discrete"/>
     <Float64 name="wind_at_x" valueReference="37" description="Wind at the vehicle, x (world; the wind input of the last step included)" causality="output" variability="continuous" unit="m/s"/>
     <Float64 name="wind_at_y" valueReference="38" description="Wind at the vehicle, y (world; the wind input of the last step included)" causality="output" variability="continuous" unit="m/s"/>
     <Float64 name="wind_at_z" valueReference="39" description="Wind at the vehicle, z (world; the wind input of the last step included)" causality="output" variability="continuous" unit="m/s"/>
     <Float64 name="airspeed" valueReference="40" description="Airspeed |v - wind| (no noise)" causality="output" variability="continuous" unit="m/s"/>
-    <Int32 name="model" valueReference="41" description="Equations of motion: 1 = the paper&apos;s eq. (1), 2 = rigid body (default)" causality="parameter" variability="fixed" min="1" max="2" start="2"/>
+    <Enumeration name="model" valueReference="41" description="Equations of motion: the paper&apos;s eq. (1) or rigid body (default)" causality="parameter" variability="fixed" declaredType="PlantModel" start="2"/>
     <Float64 name="F_max" valueReference="42" description="Thrust ceiling per rotor (with thrust_limits)" causality="parameter" variability="fixed" unit="N" min="0" start="3.985"/>
-    <Boolean name="thrust_limits" valueReference="43" description="true: 0 &lt;= F_i &lt;= F_max (physical); false: unbounded, thrust may be negative (the paper&apos;s idealisation)" causality="parameter" variability="fixed" start="true"/>
+    <Boolean name="thrust_limits" valueReference="43" description="true: 0 &lt;= F_i &lt;= F_max (physical); false: unbounded, the paper&apos;s idealisation" causality="parameter" variability="fixed" start="true"/>
     <Float64 name="motor_tau" valueReference="44" description="Time constant of a first-order motor lag (0: none)" causality="parameter" variability="fixed" unit="s" min="0" start="0"/>
-    <Boolean name="rotor_reaction" valueReference="45" description="The reaction torque -J_m dOmega/dt of the rotors&apos; speed changes acts on the body about z (with motor_tau = 0 the speeds change within a sub-step and exchange the same momentum); false: the paper&apos;s eq. 1, without it" causality="parameter" variability="fixed" start="true"/>
+    <Boolean name="rotor_reaction" valueReference="45" description="The rotors&apos; reaction torque -J_m dOmega/dt acts on the body about z (false: the paper&apos;s eq. 1)" causality="parameter" variability="fixed" start="true"/>
     <Int32 name="fault_rotor" valueReference="46" description="Scheduled fault: rotor 1..4 (0: none)" causality="parameter" variability="fixed" min="0" max="4" start="0"/>
     <Float64 name="fault_time" valueReference="47" description="Scheduled fault: from the first sub-step starting at or after this time" causality="parameter" variability="fixed" unit="s" start="0"/>
     <Float64 name="fault_loss" valueReference="48" description="Scheduled fault: loss of effectiveness (1 = total loss)" causality="parameter" variability="fixed" unit="1" min="0" max="1" start="1"/>
     <Float64 name="x0" valueReference="49" description="Initial x" causality="parameter" variability="fixed" unit="m" start="0"/>
     <Float64 name="y0" valueReference="50" description="Initial y" causality="parameter" variability="fixed" unit="m" start="0"/>
     <Float64 name="z0" valueReference="51" description="Initial altitude (0: on the ground)" causality="parameter" variability="fixed" unit="m" start="0"/>
-    <Float64 name="psi0" valueReference="52" description="Initial yaw" causality="parameter" variability="fixed" unit="rad" start="0"/>
+    <Float64 name="psi0" valueReference="52" description="Initial yaw" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" start="0"/>
     <Boolean name="ground" valueReference="53" description="Ground contact at z = 0" causality="parameter" variability="fixed" start="true"/>
     <Float64 name="crash_speed" valueReference="54" description="A touchdown faster than this is a crash" causality="parameter" variability="fixed" unit="m/s" min="0" start="1"/>
-    <Float64 name="noise_angle" valueReference="55" description="Sensor noise standard deviation on phi, theta, psi" causality="parameter" variability="fixed" unit="rad" min="0" start="0"/>
-    <Float64 name="noise_rate" valueReference="56" description="Sensor noise standard deviation on the Euler-angle rates and p, q, r" causality="parameter" variability="fixed" unit="rad/s" min="0" start="0"/>
+    <Float64 name="noise_angle" valueReference="55" description="Sensor noise standard deviation on phi, theta, psi" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" min="0" start="0"/>
+    <Float64 name="noise_rate" valueReference="56" description="Sensor noise standard deviation on the Euler-angle rates and p, q, r" causality="parameter" variability="fixed" unit="rad/s" displayUnit="deg/s" min="0" start="0"/>
     <Float64 name="noise_pos" valueReference="57" description="Sensor noise standard deviation on x, y, z" causality="parameter" variability="fixed" unit="m" min="0" start="0"/>
     <Float64 name="noise_vel" valueReference="58" description="Sensor noise standard deviation on the velocities" causality="parameter" variability="fixed" unit="m/s" min="0" start="0"/>
     <Int32 name="seed" valueReference="59" description="Seed of the sensor noise (same seed, same noise)" causality="parameter" variability="fixed" min="0" start="1"/>
-    <Int32 name="max_substeps" valueReference="60" description="Most RK4 sub-steps one fmi2DoStep may take (default: 1 hour of 1 ms sub-steps); a longer step is refused with fmi2Error before any work" causality="parameter" variability="fixed" min="1" start="3600000"/>
+    <Int32 name="max_substeps" valueReference="60" description="Most RK4 sub-steps one fmi2DoStep may take; a longer step is refused" causality="parameter" variability="fixed" min="1" start="3600000"/>
     <Float64 name="wind_speed" valueReference="61" description="Mean wind speed (at 20 ft with wind_shear)" causality="parameter" variability="fixed" unit="m/s" min="0" start="0"/>
-    <Float64 name="wind_from" valueReference="62" description="Azimuth the mean wind blows from, about +z from +x" causality="parameter" variability="fixed" unit="rad" start="0"/>
+    <Float64 name="wind_from" valueReference="62" description="Azimuth the mean wind blows from, about +z from +x" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" start="0"/>
     <Boolean name="wind_shear" valueReference="63" description="The mean wind follows the MIL-F-8785C log profile with altitude" causality="parameter" variability="fixed" start="false"/>
     <Float64 name="wind_z0" valueReference="64" description="Surface roughness z0 of the shear profile (0.15 ft)" causality="parameter" variability="fixed" unit="m" min="0" max="0.9" start="0.045720000000000004"/>
     <Float64 name="turbulence_w20" valueReference="65" description="Dryden turbulence: wind at 20 ft W20 (0 off; light 7.72, moderate 15.43)" causality="parameter" variability="fixed" unit="m/s" min="0" start="0"/>
@@ -130,8 +138,8 @@
     <Float64 name="gust_amplitude" valueReference="67" description="1-cosine gust: peak speed (0: no gust)" causality="parameter" variability="fixed" unit="m/s" start="0"/>
     <Float64 name="gust_length" valueReference="68" description="1-cosine gust: build-up distance d_m" causality="parameter" variability="fixed" unit="m" min="0" start="5"/>
     <Float64 name="gust_hold" valueReference="69" description="1-cosine gust: distance the peak holds (negative: for ever)" causality="parameter" variability="fixed" unit="m" start="0"/>
-    <Float64 name="gust_from" valueReference="70" description="1-cosine gust: azimuth it blows from" causality="parameter" variability="fixed" unit="rad" start="0"/>
-    <Float64 name="gust_elevation" valueReference="71" description="1-cosine gust: angle above the horizontal (pi/2: updraft)" causality="parameter" variability="fixed" unit="rad" start="0"/>
+    <Float64 name="gust_from" valueReference="70" description="1-cosine gust: azimuth it blows from" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" start="0"/>
+    <Float64 name="gust_elevation" valueReference="71" description="1-cosine gust: angle above the horizontal (pi/2: updraft)" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" start="0"/>
     <Float64 name="gust_start" valueReference="72" description="1-cosine gust: start time (a time of the simulation, like fault_time)" causality="parameter" variability="fixed" unit="s" start="0"/>
     <Float64 name="rotor_drag_x" valueReference="73" description="Rotor drag dx along body x (linear in the airspeed)" causality="parameter" variability="fixed" unit="N.s/m" min="0" start="0"/>
     <Float64 name="rotor_drag_y" valueReference="74" description="Rotor drag dy along body y" causality="parameter" variability="fixed" unit="N.s/m" min="0" start="0"/>

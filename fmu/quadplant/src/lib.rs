@@ -3,7 +3,9 @@
 #![forbid(unsafe_code)]
 
 use fmi_core::fmt::{Num, Time};
-use fmi_core::{Category, Log, Model, ModelError, ModelInfo, Start, Store, Type, Variable};
+use fmi_core::{
+    Category, Enumeration, Item, Log, Model, ModelError, ModelInfo, Start, Store, Terminal, Type, Variable,
+};
 use nalgebra::{Vector3, Vector4};
 use quad_fmu_common::{read_vehicle, variable_table, with_vehicle};
 use quad_plant::sim::{Environment, Sim, SimConfig, SimEvent};
@@ -12,6 +14,30 @@ use serde::{Deserialize, Serialize};
 
 #[cfg(test)]
 mod tests;
+
+/// The FMI 3.0 terminals: the measurements out, the commands in (the controller's terminals of
+/// the same kinds), and the fault inputs.
+pub static TERMINALS: [Terminal; 3] = [
+    quad_fmu_common::MEASUREMENTS,
+    quad_fmu_common::COMMANDS,
+    Terminal {
+        name: "faults",
+        kind: "org.quadftc.faults",
+        matching_rule: "bus",
+        description: "The fault inputs: loss of effectiveness and additive thrust loss of each rotor",
+        members: &["loss_1", "loss_2", "loss_3", "loss_4", "F_offset_1", "F_offset_2", "F_offset_3", "F_offset_4"],
+    },
+];
+
+/// model's items (the equations of motion quad_plant::ModelKind names).
+pub const MODEL: Enumeration = Enumeration {
+    name: "PlantModel",
+    description: "The equations of motion",
+    items: &[
+        Item { name: "paper_eq1", value: 1, description: "The paper's eq. (1)" },
+        Item { name: "rigid_body", value: 2, description: "Rigid body (the default)" },
+    ],
+};
 
 /// F_max default: 2.5 x the hover thrust of the default vehicle (docs/design.md); it does not
 /// follow m.
@@ -148,8 +174,10 @@ variable_table! { V, OWN;
         .initial_depends_on(&[V::Z0 as u32, V::Ground as u32]),
     ImpactSpeed = Variable::output("impact_speed", ImpactSpeed, "m/s", "Vertical speed at the last touchdown")
         .initial_depends_on(&[]),
-    Crashed = Variable::discrete_output("crashed", Crashed, Type::Boolean, "A touchdown faster than crash_speed or \
-        tilted more than 60 degrees happened (latched; the flight ends: rotors stop, the vehicle stays down)")
+    Crashed = Variable::discrete_output("crashed", Crashed, Type::Boolean, "A crash: a touchdown faster than \
+        crash_speed or tilted more than 60 degrees (latched)")
+        .details("A touchdown faster than crash_speed or tilted more than 60 degrees happened (latched; the flight \
+        ends: rotors stop, the vehicle stays down)")
         .initial_depends_on(&[]),
     WindAtX = Variable::output("wind_at_x", WindAtX, "m/s", "Wind at the vehicle, x (world; the wind input of the last step included)")
         .initial_depends_on(WIND_KNOWNS),
@@ -164,8 +192,8 @@ variable_table! { V, OWN;
         Model,
         Type::Integer { min: Some(1), max: Some(2) },
         Start::Integer(2),
-        "Equations of motion: 1 = the paper's eq. (1), 2 = rigid body (default)"
-    ),
+        "Equations of motion: the paper's eq. (1) or rigid body (default)"
+    ).enumeration(&MODEL),
     FMax = Variable::parameter(
         "F_max",
         FMax,
@@ -178,8 +206,9 @@ variable_table! { V, OWN;
         ThrustLimits,
         Type::Boolean,
         Start::Boolean(true),
-        "true: 0 <= F_i <= F_max (physical); false: unbounded, thrust may be negative (the paper's idealisation)"
-    ),
+        "true: 0 <= F_i <= F_max (physical); false: unbounded, the paper's idealisation"
+    )
+    .details("true: 0 <= F_i <= F_max (physical); false: unbounded, thrust may be negative (the paper's idealisation)"),
     MotorTau = Variable::parameter(
         "motor_tau",
         MotorTau,
@@ -192,10 +221,11 @@ variable_table! { V, OWN;
         RotorReaction,
         Type::Boolean,
         Start::Boolean(true),
-        "The reaction torque -J_m dOmega/dt of the rotors' speed changes acts on the body about z (with \
+        "The rotors' reaction torque -J_m dOmega/dt acts on the body about z (false: the paper's eq. 1)"
+    )
+    .details("The reaction torque -J_m dOmega/dt of the rotors' speed changes acts on the body about z (with \
          motor_tau = 0 the speeds change within a sub-step and exchange the same momentum); false: the paper's \
-         eq. 1, without it"
-    ),
+         eq. 1, without it"),
     FaultRotor = Variable::typed_parameter(
         "fault_rotor",
         FaultRotor,
@@ -275,9 +305,10 @@ variable_table! { V, OWN;
         MaxSubsteps,
         Type::Integer { min: Some(1), max: None },
         Start::Integer(3_600_000),
-        "Most RK4 sub-steps one fmi2DoStep may take (default: 1 hour of 1 ms sub-steps); a longer step is refused \
-         with fmi2Error before any work"
-    ),
+        "Most RK4 sub-steps one fmi2DoStep may take; a longer step is refused"
+    )
+    .details("Most RK4 sub-steps one fmi2DoStep may take (default: 1 hour of 1 ms sub-steps); a longer step is refused \
+         with fmi2Error before any work"),
     WindSpeed = Variable::parameter("wind_speed", WindSpeed, "m/s", 0.0, "Mean wind speed (at 20 ft with wind_shear)").min(0.0),
     WindFrom = Variable::parameter("wind_from", WindFrom, "rad", 0.0, "Azimuth the mean wind blows from, about +z from +x"),
     WindShear = Variable::typed_parameter(
@@ -332,11 +363,26 @@ static INFO: ModelInfo = ModelInfo {
 
 const LOG_PLANT: Category = Category::model(2);
 
-pub const DOC_HTML: &str = "<h2>Models</h2><p><b>model = 2</b> (default): rigid body with a unit quaternion and \
-    body rates, I w' = tau - w x (I w + J_m Omega e3) - K_rot w. <b>model = 1</b>: the paper's eq. (1) with restored \
-    signs, which treats Euler-angle rates as body rates (valid near hover only). Produced thrust F_i = clamp((1 - \
-    loss_i) F_cmd_i - F_offset_i, 0, F_max) with thrust_limits = true. Fixed-step RK4, sub-steps of at most 1 ms \
-    landing exactly on tc + h.</p>";
+/// The documentation's "connect and run" section and the models (the core adds the terminals,
+/// the variables and the enumerations from the tables); quickstart.png is packaged beside
+/// index.html.
+pub const DOC_HTML: &str = "<h2>Connect and run</h2>
+<p><img src=\"quickstart.png\" width=\"640\" alt=\"Position and rotor thrusts: rotor 2 lost at 10 s in hover\"><br>
+<small>Hover at 1 m with the controller quadftc.fmu, a total loss of rotor 2 at 10 s (position above, rotor \
+thrusts below).</small></p>
+<ol><li>Connect every output here (x .. r: the terminal <code>measurements</code>) to the controller's input of \
+the same name, and the controller's F_cmd_1..F_cmd_4 to the inputs of the same names (the terminal \
+<code>commands</code>).</li>
+<li>Place the vehicle: z0 (x0, y0, psi0; 0 is on the ground). The vehicle parameters m .. g and F_max, \
+thrust_limits, motor_tau must equal the controller's.</li>
+<li>Step 1 ms (any step works: fixed-step RK4 with sub-steps of at most 1 ms).</li>
+<li>Inject a fault: the inputs loss_1..4 (0 healthy, 1 total loss; the terminal <code>faults</code>) at any \
+communication point, or the parameters fault_rotor, fault_time, fault_loss for tools without scripting.</li></ol>
+<h2>Models</h2><p><b>model = rigid_body</b> (2, default): rigid body with a unit quaternion and \
+body rates, I w' = tau - w x (I w + J_m Omega e3) - K_rot w. <b>model = paper_eq1</b> (1): the paper's eq. (1) with \
+restored signs, which treats Euler-angle rates as body rates (valid near hover only). Produced thrust F_i = \
+clamp((1 - loss_i) F_cmd_i - F_offset_i, 0, F_max) with thrust_limits = true. Fixed-step RK4, sub-steps of at most \
+1 ms landing exactly on tc + h.</p>";
 
 /// The wind, drag and spin-down settings, read with [`config`]; `t0` is the start time (the gust
 /// starts at a time of the simulation, counted by the plant from the start, like the fault).
@@ -434,6 +480,9 @@ impl Model for Plant {
     }
     fn variables() -> &'static [Variable] {
         &VARIABLES
+    }
+    fn terminals() -> &'static [Terminal] {
+        &TERMINALS
     }
     fn new() -> Self {
         Plant { sim: None, t0: 0.0 }

@@ -122,6 +122,19 @@ fn absurd_inputs_are_an_error_not_a_nan_on_an_output() {
     let _ = (before, &mut p);
 }
 
+/// GUI tools show a variable's description on one line of a dialog: every one (the vehicle's
+/// too) is at most fmi_core::xml::MAX_DESCRIPTION characters, the rest in its details.
+#[test]
+fn descriptions_fit_a_dialog() {
+    let long: Vec<String> = VARIABLES
+        .iter()
+        .filter(|v| v.description.chars().count() > fmi_core::xml::MAX_DESCRIPTION)
+        .map(|v| format!("{} ({})", v.name, v.description.chars().count()))
+        .collect();
+    assert!(long.is_empty(), "descriptions too long: {long:?}");
+    assert!(VARIABLES.iter().all(|v| !v.description.contains("  ")), "a line break left two spaces");
+}
+
 #[test]
 fn committed_model_description() {
     let md = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription.xml");
