@@ -399,8 +399,9 @@ def test_fmi3_fmu_layout():
                 assert sorted(z.namelist()) == ([f"binaries/aarch64-linux/{name}.so"] if arm else []) + [
                     f"binaries/x86_64-linux/{name}.so"] + (
                     [f"binaries/x86_64-windows/{name}.dll"] if win else []) + [
-                    "documentation/index.html", "licenses/LICENSE-APACHE", "licenses/LICENSE-MIT",
-                    "licenses/license.txt", "modelDescription.xml"]
+                    "documentation/index.html", "documentation/quickstart.png", "licenses/LICENSE-APACHE",
+                    "licenses/LICENSE-MIT", "licenses/license.txt", "model.png", "modelDescription.xml",
+                    "terminalsAndIcons/icon.png", "terminalsAndIcons/terminalsAndIcons.xml"]
                 doc = z.read("documentation/index.html").decode()
                 assert "FMI 3.0 Co-Simulation" in doc and "<td>Float64</td>" in doc
                 assert doc.count("<tr>") == z2.read("documentation/index.html").decode().count("<tr>")

@@ -78,6 +78,8 @@ pub struct Var {
     pub vr: u32,
     pub kind: Kind,
     pub causality: Causality,
+    /// An FMI 2.0 Enumeration (read and written as an Integer).
+    pub enumeration: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -107,7 +109,9 @@ fn variables(import: &Fmi2Import) -> Vec<Var> {
             ScalarVariableElement::Boolean(_) => Kind::Boolean,
             _ => continue,
         };
-        vars.push(Var { name: v.name.clone(), vr: v.value_reference, kind, causality: v.causality.clone() });
+        let enumeration = matches!(v.elem, ScalarVariableElement::Enumeration);
+        let causality = v.causality.clone();
+        vars.push(Var { name: v.name.clone(), vr: v.value_reference, kind, causality, enumeration });
     }
     vars
 }

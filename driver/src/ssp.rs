@@ -227,7 +227,11 @@ fn ssd(conns: &[Conn], default: (&str, &[P]), stop: f64) -> String {
 }
 
 /// OspSystemStructure.xml for libcosim: the same system, sources beside the file.
-fn osp(conns: &[Conn], default: &[P]) -> String {
+/// libcosim ignores enumeration variables (its issue 246: it reads FMUs as if they had none) and
+/// refuses an initial value for one, so those of `default` are left out: they keep their start
+/// values, the physical setting's (ftc_mode = physical, model = rigid_body), as the libcosim
+/// flights of tests/test_ssp.py check.
+fn osp(conns: &[Conn], default: &[P], enumeration: impl Fn(&str, &str) -> bool) -> String {
     let mut w = writer();
     start(
         &mut w,
@@ -241,7 +245,7 @@ fn osp(conns: &[Conn], default: &[P]) -> String {
     for comp in ["quadftc", "quadplant"] {
         start(&mut w, "Simulator", &[("name", comp), ("source", &format!("{comp}.fmu")), ("stepSize", STEP)]);
         start(&mut w, "InitialValues", &[]);
-        for (_, var, v) in default.iter().filter(|(c, _, _)| *c == comp) {
+        for (_, var, v) in default.iter().filter(|(c, var, _)| *c == comp && !enumeration(c, var)) {
             start(&mut w, "InitialValue", &[("variable", var)]);
             value(&mut w, *v, "");
             end(&mut w, "InitialValue");
@@ -280,5 +284,9 @@ pub fn write(cat: &Catalog, fmu_dir: &Path, dir: &Path, osp_path: &Path) -> Resu
         ssv(name, params, true, &mut w);
         std::fs::write(dir.join("resources").join(format!("{name}.ssv")), finish(w)).map_err(io)?;
     }
-    std::fs::write(osp_path, osp(&conns, default)).map_err(|e| format!("{}: {e}", osp_path.display()))
+    let enumeration = |comp: &str, var: &str| {
+        let vars = if comp == "quadftc" { &sys.ctrl } else { &sys.plant };
+        vars.iter().any(|v| v.name == var && v.enumeration)
+    };
+    std::fs::write(osp_path, osp(&conns, default, enumeration)).map_err(|e| format!("{}: {e}", osp_path.display()))
 }

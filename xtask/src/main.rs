@@ -1,4 +1,5 @@
-//! Project tasks: `cargo xtask fmu [--platform linux64|linux|all] | xml | test | demo [experiment..] | bench`.
+//! Project tasks: `cargo xtask fmu [--platform linux64|linux|all] | dist | xml | test | demo [experiment..] |
+//! bench`.
 //!
 //! Everything a fresh Debian machine with only the Rust toolchain and python3 lacks is installed
 //! from here: libclang (for fmi-sys's bindgen) through apt-get, and a Python virtual environment
@@ -9,6 +10,7 @@ use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
+mod dist;
 mod fmi3;
 mod linux;
 mod results;
@@ -170,7 +172,7 @@ fn add_file(zip: &mut zip::ZipWriter<fs::File>, name: &str, path: &Path) -> R {
 
 /// The project's license files, packaged in every FMU (FMI 2.0: documentation/licenses/, FMI 3.0:
 /// licenses/) with the entry point both standards name, license.txt.
-const LICENSES: [&str; 2] = ["LICENSE-MIT", "LICENSE-APACHE"];
+pub const LICENSES: [&str; 2] = ["LICENSE-MIT", "LICENSE-APACHE"];
 const LICENSE_ENTRY: &str = "This FMU is licensed under either of the Apache License, Version 2.0 \
 (LICENSE-APACHE) or the MIT license (LICENSE-MIT), at your option.\n";
 
@@ -185,9 +187,27 @@ fn add_licenses(zip: &mut zip::ZipWriter<fs::File>, dir: &str, stage: &Path) -> 
     Ok(())
 }
 
+/// The figure documentation/index.html shows (docs/quickstart.png, drawn by the README's quick
+/// start); the FMU crates' DOC_HTML names it.
+const DOC_FIGURE: &str = "docs/quickstart.png";
+
+/// What GUI tools show beside the model description: the icon fmu/<id>/model.png (committed,
+/// scripts/make_icons.py), zipped under each of `icon_names`, and the documentation's figure;
+/// nothing for a model without an icon (the test model).
+fn add_gui_files(zip: &mut zip::ZipWriter<fs::File>, id: &str, icon_names: &[&str]) -> R {
+    let icon = root().join("fmu").join(id).join("model.png");
+    if !icon.exists() {
+        return Ok(());
+    }
+    for name in icon_names {
+        add_file(zip, name, &icon)?;
+    }
+    add_file(zip, "documentation/quickstart.png", &root().join(DOC_FIGURE))
+}
+
 /// Builds the binaries (FMU_PROFILE) and writes target/fmu/<modelIdentifier>.fmu for the platforms
 /// asked for (`--platform linux64` or `linux`; linux64, aarch64 and win64 by default).
-fn fmu(args: &[String]) -> R {
+pub fn fmu(args: &[String]) -> R {
     let (args, arm) = linux::platforms(args);
     let win = win64::wants_win64(&args)?;
     ensure_system_deps()?;
@@ -211,6 +231,7 @@ fn fmu(args: &[String]) -> R {
         let s = stage.join(id);
         add_file(&mut zip, "modelDescription.xml", &s.join("modelDescription.xml"))?;
         add_file(&mut zip, "documentation/index.html", &s.join("documentation/index.html"))?;
+        add_gui_files(&mut zip, id, &["model.png"])?;
         add_licenses(&mut zip, "documentation/licenses", &stage)?;
         // The shipped binaries stripped; target/ keeps the debug information.
         let so = win64::stripped(&rel.join(so), &s)?;
@@ -301,6 +322,7 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let r = match args.first().map(String::as_str) {
         Some("fmu") => fmu(&args[1..]),
+        Some("dist") => dist::dist(&args[1..]), // target/dist/quadftc-<version>.zip, after the FMUs
         // The FMU crates' tests compare the generated XML with the committed copy; this rewrites it.
         Some("xml") => ensure_system_deps().and_then(|_| {
             let mut t = cargo();
@@ -324,8 +346,9 @@ fn main() -> ExitCode {
                 run(Command::new("python3").current_dir(root()).args(["benchmarks/table.py", "target/criterion"]))
             }),
         Some("results") => results::results(), // docs/results.md from what the tasks above left in target/
-        _ => Err("usage: cargo xtask fmu [--platform linux64|linux|all] | xml | test [pytest args] | wintest | \
-            aarch64test | demo [experiment..] | bench | campaign [--runs N --seed S ..] | results"
+        _ => Err("usage: cargo xtask fmu [--platform linux64|linux|all] | dist [--platform ..] | xml | \
+            test [pytest args] | wintest | aarch64test | demo [experiment..] | bench | campaign [--runs N --seed S ..] \
+            | results"
             .into()),
     };
     match r {
