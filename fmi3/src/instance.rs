@@ -24,7 +24,7 @@ pub type Core<M> = fmi_core::Instance<M, Fmi3>;
 pub type Sink = Arc<dyn Fn(&LogMessage) + Send + Sync>;
 
 /// The FMI 3.0 base types (all thirteen of the C API; the tables use Float64, Int32, Boolean and
-/// String).
+/// String, and Int64 to access their enumerations).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Ty {
     Float32,
