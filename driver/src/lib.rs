@@ -78,6 +78,8 @@ pub struct Var {
     pub vr: u32,
     pub kind: Kind,
     pub causality: Causality,
+    /// An FMI 2.0 Enumeration (read and written as an Integer).
+    pub enumeration: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -102,11 +104,14 @@ fn variables(import: &Fmi2Import) -> Vec<Var> {
     for v in import.model_description().get_model_variables() {
         let kind = match v.elem {
             ScalarVariableElement::Real(_) => Kind::Real,
-            ScalarVariableElement::Integer(_) => Kind::Integer,
+            // FMI 2.0 reads and writes an enumeration as an Integer.
+            ScalarVariableElement::Integer(_) | ScalarVariableElement::Enumeration => Kind::Integer,
             ScalarVariableElement::Boolean(_) => Kind::Boolean,
             _ => continue,
         };
-        vars.push(Var { name: v.name.clone(), vr: v.value_reference, kind, causality: v.causality.clone() });
+        let enumeration = matches!(v.elem, ScalarVariableElement::Enumeration);
+        let causality = v.causality.clone();
+        vars.push(Var { name: v.name.clone(), vr: v.value_reference, kind, causality, enumeration });
     }
     vars
 }

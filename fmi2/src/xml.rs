@@ -81,7 +81,7 @@ fn scalar_variables(w: &mut XmlWriter, vars: &[Variable], me: Option<&MeInfo>) {
         let mut sv = BytesStart::new("ScalarVariable");
         variable_attributes(&mut sv, v);
         ev(w, Event::Start(sv));
-        let mut t = BytesStart::new(v.ty.name());
+        let mut t = BytesStart::new(type_name(v));
         type_attributes(&mut t, v);
         // A derivative names its state (Model Exchange).
         if let Some(x) = me.and_then(|m| m.state_of(v.vr)) {
@@ -92,6 +92,16 @@ fn scalar_variables(w: &mut XmlWriter, vars: &[Variable], me: Option<&MeInfo>) {
         }
         ev(w, Event::Empty(t));
         ev(w, Event::End(BytesEnd::new("ScalarVariable")));
+    }
+}
+
+/// The FMI 2.0 type element of `v`: Enumeration for an enumeration (read and written as an
+/// Integer), else its base type's.
+pub fn type_name(v: &Variable) -> &'static str {
+    if v.enumeration.is_some() {
+        "Enumeration"
+    } else {
+        v.ty.name()
     }
 }
 
@@ -142,7 +152,7 @@ fn model_structure(w: &mut XmlWriter, vars: &[Variable], me: Option<&MeInfo>) {
 /// documentation/index.html: the model's description and a table of every variable.
 pub fn documentation_html<M: Model>(extra_html: &str) -> String {
     let id = format!("GUID <code>{}</code>", crate::guid_of::<M>());
-    documentation_html_for::<M>(extra_html, "FMI 2.0", &id, |v| v.ty.name().to_string())
+    documentation_html_for::<M>(extra_html, "FMI 2.0", &id, |v| type_name(v).to_string())
 }
 
 /// Writes `<dir>/<modelIdentifier>/modelDescription.xml` and `documentation/index.html`, the
