@@ -87,6 +87,10 @@ impl State {
     pub fn new(cfg: &Config, g: &crate::Gains, inp: &Inputs) -> Self {
         let hover = Vector4::repeat(cfg.vehicle.hover_thrust());
         let held = if cfg.thrust_limits { hover.map(|f| f.min(cfg.f_max)) } else { hover };
+        // The heading set-point starts where the first tick's shaped reference is: a psi_ref away
+        // from the heading at the start is a jump the shaper flies from the heading.
+        let jump = cfg.shape_references && (inp.psi_ref - inp.euler[2]).abs() > g.shape.jump;
+        let psi0 = if jump { inp.euler[2] } else { inp.psi_ref };
         State {
             ticks: 0,
             elapsed: 0.0,
@@ -95,7 +99,7 @@ impl State {
             supervisor: Supervisor::new(),
             pid: PositionPid::new(),
             asmc: [Asmc::new(&g.att[0]), Asmc::new(&g.att[1]), Asmc::new(&g.att[2])],
-            filt: [SecondOrderFilter::new(0.0), SecondOrderFilter::new(0.0), SecondOrderFilter::new(inp.psi_ref)],
+            filt: [SecondOrderFilter::new(0.0), SecondOrderFilter::new(0.0), SecondOrderFilter::new(psi0)],
             cmd_prev: held,
             applied: held,
             f_prod: held,

@@ -10,10 +10,10 @@
 //! along a braking curve (no overshoot). Its speed and acceleration are fed forward.
 //!
 //! Only jumps are shaped: the change of an input between two fresh measurements beyond what its
-//! feed-forward velocity explains over that time, if larger than `jump`. A reference with consistent feed-forward (the
-//! catalogue's circles and lines) or that changes by less than `jump` a tick passes unchanged,
-//! bit for bit; a ramp without feed-forward that changes by more each step is followed as a
-//! sequence of small jumps (with the lag of the shaper's final approach, 1 / kp).
+//! feed-forward velocity explains over that time, if larger than `jump` or than the axis's rate
+//! limit moves over that time. A reference with consistent feed-forward (the catalogue's circles
+//! and lines) or that moves within the limits passes unchanged, bit for bit; a ramp without
+//! feed-forward faster than the limits is followed at the limits (a sequence of small jumps).
 
 use nalgebra::{SVector, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
@@ -32,7 +32,8 @@ pub struct ShapeLimits {
     pub sink: f64,
     /// yaw rate [rad/s] (acceleration: accel / 1 m, jerk: jerk / 1 m)
     pub yaw_rate: f64,
-    /// smallest change of an input in one tick beyond its feed-forward that is shaped [m, rad]
+    /// smallest change of an input between two measurements beyond its feed-forward that is
+    /// always shaped [m, rad] (a smaller one is shaped if faster than the rate limits)
     pub jump: f64,
 }
 
@@ -127,12 +128,14 @@ impl Shaper {
                 // The first tick: a reference away from the vehicle is a jump from where it is.
                 None => {
                     let here = [inp.pos[0], inp.pos[1], inp.pos[2], inp.euler[2]];
-                    self.take(lim, |i| raw[i] - here[i]);
+                    self.take(lim, |i| raw[i] - here[i], |_| f64::INFINITY);
                 }
                 Some((prev, prev_dr)) => {
                     let h = self.since as f64 * ts;
                     let ff = |i: usize| if i < 3 { 0.5 * (inp.dr[i] + prev_dr[i]) * h } else { 0.0 };
-                    self.take(lim, |i| raw[i] - prev[i] - ff(i));
+                    // (a ramp with no feed-forward faster than the limits is shaped too)
+                    let rate = [lim.speed, lim.speed, lim.climb.max(lim.sink), lim.yaw_rate];
+                    self.take(lim, |i| raw[i] - prev[i] - ff(i), |i| rate[i] * h);
                 }
             }
             (self.last, self.since) = (Some((raw, inp.dr)), 0);
@@ -155,12 +158,13 @@ impl Shaper {
         }
     }
 
-    /// Takes each jump `jump(i)` of (x, y, z, psi) larger than the limit into the offset, so
-    /// that the shaped reference does not move.
-    fn take(&mut self, lim: &ShapeLimits, jump: impl Fn(usize) -> f64) {
+    /// Takes each jump `jump(i)` of (x, y, z, psi) larger than `ref_jump`, or than `moved(i)`
+    /// (what the axis's rate limit moves since the last measurement), into the offset, so that
+    /// the shaped reference does not move.
+    fn take(&mut self, lim: &ShapeLimits, jump: impl Fn(usize) -> f64, moved: impl Fn(usize) -> f64) {
         for i in 0..4 {
             let j = jump(i);
-            if j.abs() > lim.jump {
+            if j.abs() > lim.jump || j.abs() > moved(i) {
                 match i {
                     0 | 1 => self.xy.off[i] -= j,
                     2 => self.z.off[0] -= j,
@@ -258,6 +262,26 @@ mod tests {
         // a small error is the position law's, not the shaper's
         let mut sh = Shaper::default();
         assert_eq!(sh.shape(&lim, &hover(0.03), true, ts), hover(0.03));
+    }
+
+    #[test]
+    fn a_ramp_faster_than_the_limits_is_flown_at_them_a_slower_one_passes() {
+        // psi_ref ramps to 2 rad at 4 rad/s (shaped: at most 1 rad/s) or at 0.8 rad/s (raw)
+        let (lim, ts) = (limits(), 1e-3);
+        for (rate, shaped) in [(4.0, true), (0.8, false)] {
+            let mut sh = Shaper::default();
+            let (mut last, mut differ) = (hover(0.0), 0);
+            for k in 0..6000 {
+                let mut inp = hover(0.0);
+                inp.psi_ref = (rate * k as f64 * ts).min(2.0);
+                last = sh.shape(&lim, &inp, true, ts);
+                differ += usize::from(last != inp);
+                assert!(sh.psi.vel[0] <= lim.yaw_rate + 1e-9, "rate {}", sh.psi.vel[0]);
+            }
+            // shaped, it lags the ramp for the 1.5 s the ramp takes beyond 0.5 s and the tail
+            assert_eq!(differ > 1500, shaped, "rate {rate}: {differ} ticks shaped");
+            assert!((last.psi_ref - 2.0).abs() < 1e-3, "{}", last.psi_ref);
+        }
     }
 
     #[test]
