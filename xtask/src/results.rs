@@ -9,8 +9,14 @@ use std::process::Command;
 use super::{root, R};
 
 /// The campaign directories collected, in the order written: (directory under target/, title).
-const CAMPAIGNS: &[(&str, &str)] =
-    &[("campaign", "Fault campaign"), ("campaign-vehicles", "Fault campaign over vehicle sizes")];
+const CAMPAIGNS: &[(&str, &str)] = &[
+    ("campaign", "Fault campaign"),
+    ("campaign-vehicles", "Fault campaign over vehicle sizes"),
+    ("healthy", "Healthy campaign (false alarms)"),
+];
+/// Fault campaigns on further seeds: target/campaign-seed-<S> (`--out target/campaign-seed-<S>`),
+/// in the order of their names.
+const SEED_PREFIX: &str = "campaign-seed-";
 
 pub fn results() -> R {
     let root = root();
@@ -35,7 +41,15 @@ pub fn results() -> R {
         "cargo xtask demo",
         read(&target.join("demo/summary.md")).map(|t| format!("{}\n\nFigures: target/demo/.\n", t.trim_end())),
     ));
-    for (dir, title) in CAMPAIGNS {
+    let mut seeds: Vec<String> = fs::read_dir(&target)
+        .map(|r| {
+            r.filter_map(|e| e.ok()?.file_name().into_string().ok()).filter(|n| n.starts_with(SEED_PREFIX)).collect()
+        })
+        .unwrap_or_default();
+    seeds.sort();
+    let titled = seeds.iter().map(|n| (n.as_str(), format!("Fault campaign, seed {}", &n[SEED_PREFIX.len()..])));
+    let all: Vec<(&str, String)> = CAMPAIGNS.iter().map(|&(d, t)| (d, t.to_string())).chain(titled).collect();
+    for (dir, title) in &all {
         let d = target.join(dir);
         let cmd = campaign_command(&d, dir);
         md.push_str(&part(title, &cmd, read(&d.join("summary.md"))));
@@ -63,11 +77,17 @@ fn campaign_command(dir: &Path, name: &str) -> String {
     let meta = read(&dir.join("campaign.json")).unwrap_or_default();
     let runs = json_number(&meta, "runs").unwrap_or_else(|| "N".into());
     let seed = json_number(&meta, "seed").unwrap_or_else(|| "S".into());
-    let mut cmd = format!("cargo xtask campaign --runs {runs} --seed {seed}");
+    let healthy = meta.contains("\"kind\": \"healthy\"") || (meta.is_empty() && name == "healthy");
+    let mut cmd =
+        format!("cargo xtask campaign{} --runs {runs} --seed {seed}", if healthy { " --healthy" } else { "" });
+    if meta.contains("\"raw_steps\": false") {
+        cmd.push_str(" --raw-steps no");
+    }
     if let Some(v) = json_list(&meta, "vehicle_mass") {
         cmd.push_str(&format!(" --vehicle-mass {}", v.join(" ")));
     }
-    if name != "campaign" {
+    let default_out = if healthy { "healthy" } else { "campaign" };
+    if name != default_out {
         cmd.push_str(&format!(" --out target/{name}"));
     }
     cmd

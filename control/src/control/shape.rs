@@ -44,6 +44,9 @@ const KV: f64 = 8.0;
 /// The braking curve uses this share of the acceleration limit (the rest for the jerk limit's
 /// delay in reaching it).
 const BRAKE_SHARE: f64 = 0.6;
+/// The smallest jump of the velocity feed-forward between two measurements that is always
+/// shaped [m/s] (a smaller one is shaped if faster than the acceleration limit).
+const VEL_JUMP: f64 = 0.02;
 /// Below these the offset is zero (and the input passes unchanged again).
 const REST: [f64; 3] = [1e-4, 1e-3, 1e-2];
 
@@ -110,9 +113,9 @@ pub struct Shaper {
     pub xy: Offset<2>,
     pub z: Offset<1>,
     pub psi: Offset<1>,
-    /// the inputs of the last fresh measurement: (x, y, z, psi) and the velocity feed-forward
-    /// (x, y, z)
-    pub last: Option<([f64; 4], Vector3<f64>)>,
+    /// the inputs of the last fresh measurement: (x, y, z, psi) and the velocity and
+    /// acceleration feed-forward (x, y, z)
+    pub last: Option<([f64; 4], Vector3<f64>, Vector3<f64>)>,
     /// ticks since that measurement
     pub since: u32,
 }
@@ -130,15 +133,20 @@ impl Shaper {
                     let here = [inp.pos[0], inp.pos[1], inp.pos[2], inp.euler[2]];
                     self.take(lim, |i| raw[i] - here[i], |_| f64::INFINITY);
                 }
-                Some((prev, prev_dr)) => {
+                Some((prev, prev_dr, prev_ddr)) => {
                     let h = self.since as f64 * ts;
                     let ff = |i: usize| if i < 3 { 0.5 * (inp.dr[i] + prev_dr[i]) * h } else { 0.0 };
                     // (a ramp with no feed-forward faster than the limits is shaped too)
                     let rate = [lim.speed, lim.speed, lim.climb.max(lim.sink), lim.yaw_rate];
                     self.take(lim, |i| raw[i] - prev[i] - ff(i), |i| rate[i] * h);
+                    // A jump of the velocity feed-forward (a circle that starts at its speed) is a
+                    // step of the acceleration asked: taken into the offset's velocity, so the
+                    // shaped velocity is continuous.
+                    let dv = |i: usize| inp.dr[i] - prev_dr[i] - 0.5 * (inp.ddr[i] + prev_ddr[i]) * h;
+                    self.take_velocity(dv, lim.accel * h);
                 }
             }
-            (self.last, self.since) = (Some((raw, inp.dr)), 0);
+            (self.last, self.since) = (Some((raw, inp.dr, inp.ddr)), 0);
         }
         let (a, j) = (lim.accel, lim.jerk);
         self.xy.step(|_| lim.speed, a, j, ts);
@@ -174,8 +182,23 @@ impl Shaper {
         }
     }
 
+    /// Takes each jump `dv(i)` of the velocity feed-forward (x, y, z) larger than VEL_JUMP or
+    /// than `moved` (what the acceleration limit changes a velocity by since the last
+    /// measurement) into the offset's velocity.
+    fn take_velocity(&mut self, dv: impl Fn(usize) -> f64, moved: f64) {
+        for i in 0..3 {
+            let j = dv(i);
+            if j.abs() > VEL_JUMP || j.abs() > moved {
+                match i {
+                    0 | 1 => self.xy.vel[i] -= j,
+                    _ => self.z.vel[0] -= j,
+                }
+            }
+        }
+    }
+
     pub fn is_finite(&self) -> bool {
-        let last = self.last.is_none_or(|(r, dr)| r.iter().chain(dr.iter()).all(|x| x.is_finite()));
+        let last = self.last.is_none_or(|(r, dr, ddr)| r.iter().chain(dr.iter()).chain(ddr.iter()).all(|x| x.is_finite()));
         self.xy.is_finite() && self.z.is_finite() && self.psi.is_finite() && last
     }
 }
@@ -282,6 +305,31 @@ mod tests {
             assert_eq!(differ > 1500, shaped, "rate {rate}: {differ} ticks shaped");
             assert!((last.psi_ref - 2.0).abs() < 1e-3, "{}", last.psi_ref);
         }
+    }
+
+    #[test]
+    fn a_jump_of_the_velocity_feed_forward_is_flown_within_the_acceleration_limit() {
+        // a circle of 0.5 m radius and 20 s period started at its speed (0.157 m/s at once)
+        let (lim, ts) = (limits(), 1e-3);
+        let mut sh = Shaper::default();
+        let w = 2.0 * std::f64::consts::PI / 20.0;
+        let (mut prev_v, mut shaped) = (0.0_f64, 0);
+        for k in 0..4000 {
+            let tau = (k as f64 - 1000.0) * ts;
+            let mut inp = hover(0.0);
+            if tau >= 0.0 {
+                inp.r[0] = 0.5 * (w * tau).sin();
+                inp.dr[0] = 0.5 * w * (w * tau).cos();
+                inp.ddr[0] = -0.5 * w * w * (w * tau).sin();
+            }
+            let s = sh.shape(&lim, &inp, true, ts);
+            assert!((s.dr[0] - prev_v).abs() <= lim.accel * ts + 1e-6, "tick {k}: {} -> {}", prev_v, s.dr[0]);
+            prev_v = s.dr[0];
+            shaped += usize::from(s != inp);
+        }
+        assert!(shaped > 100, "{shaped} ticks shaped");
+        // (the offset of the lag, a few mm, returns along the final approach)
+        assert!(sh.xy.off.norm() < 1e-3 && sh.xy.vel.norm() < 1e-3, "{:?}", sh.xy);
     }
 
     #[test]
