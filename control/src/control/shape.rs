@@ -198,7 +198,8 @@ impl Shaper {
     }
 
     pub fn is_finite(&self) -> bool {
-        let last = self.last.is_none_or(|(r, dr, ddr)| r.iter().chain(dr.iter()).chain(ddr.iter()).all(|x| x.is_finite()));
+        let last =
+            self.last.is_none_or(|(r, dr, ddr)| r.iter().chain(dr.iter()).chain(ddr.iter()).all(|x| x.is_finite()));
         self.xy.is_finite() && self.z.is_finite() && self.psi.is_finite() && last
     }
 }
