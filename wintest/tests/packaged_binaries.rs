@@ -1,5 +1,5 @@
 //! The binaries as `cargo xtask fmu` packages them: each FMU carries binaries/linux64 and (unless
-//! packaged with `--platform linux64`, when the win64 test is skipped) binaries/win64; the DLL is a 64-bit PE exporting the 34 fmi2 functions and importing only DLLs
+//! packaged with `--platform linux64`, when the win64 test is skipped) binaries/win64; the DLL is a 64-bit PE exporting the 34 fmi2 functions (the plant 44, with Model Exchange) and importing only DLLs
 //! that every Windows 10 has; both are stripped (the debug information stays under target/).
 
 use std::io::Read;
@@ -52,7 +52,9 @@ fn win64_dlls_export_fmi2_and_import_only_system_dlls() {
         let mut fmi2: Vec<&str> = pe.exports.iter().filter_map(|e| e.name).filter(|n| n.starts_with("fmi2")).collect();
         fmi2.sort();
         fmi2.dedup();
-        assert_eq!(fmi2.len(), 34, "{id}.dll exports {fmi2:?}");
+        // the 34 of Co-Simulation and the common functions; the plant also the 10 of Model Exchange
+        let want = if id == "quadplant" { 44 } else { 34 };
+        assert_eq!(fmi2.len(), want, "{id}.dll exports {fmi2:?}");
         for f in ["fmi2Instantiate", "fmi2DoStep", "fmi2GetReal", "fmi2SerializeFMUstate", "fmi2FreeInstance"] {
             assert!(fmi2.contains(&f), "{id}.dll lacks {f}");
         }
