@@ -132,7 +132,8 @@ def test_icon_and_documentation(name, version):
         assert all(f"<code>{i}</code>" in html for i in items)
     if name == "quadftc":
         assert len(fs["documentation/index.html"]) > 1000
-        assert path(name, version).stat().st_size < 1_500_000
+        # FMI 2.0: linux64 and win64 under 1.5 MB; FMI 3.0 carries aarch64-linux too
+        assert path(name, version).stat().st_size < (1_500_000 if version == 2 else 2_000_000)
 
 
 def terminals(name: str):

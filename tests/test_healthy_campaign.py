@@ -116,13 +116,13 @@ def test_the_fault_campaigns_raw_steps(d):
 
 @pytest.fixture(scope="module")
 def campaigns(tmp_path_factory, d):
-    """Six healthy runs as drawn, and the same six with an absurd ceiling, which flags: the plant's
-    rotors at 1.25 x hover thrust, the controller told 4 x (the plant saturates at every raw
-    step, as after a loss)."""
+    """Six healthy runs as drawn, and the same six with a rotor the campaign does not know lost
+    (the plant's scheduled fault: a total loss of rotor 2 at 5 s), which every run flags. (A
+    controller told a higher F_max than the plant's is no longer a way to force a flag: its
+    readings beyond what a rotor can lose are reported as an inconsistency, not flagged.)"""
     a, b = tmp_path_factory.mktemp("healthy"), tmp_path_factory.mktemp("mismatch")
     sa = run_campaign(6, 7, a, **KW)
-    hover = d["m"] * d["g"] / 4
-    sb = run_campaign(6, 7, b, overrides={"ctrl": {"F_max": 4.0 * hover}, "plant": {"F_max": 1.25 * hover}}, **KW)
+    sb = run_campaign(6, 7, b, overrides={"plant": {"fault_rotor": 2, "fault_time": 5.0, "fault_loss": 1.0}}, **KW)
     return a, b, sa, sb
 
 

@@ -109,7 +109,7 @@ class MePlant:
         v = self.vars[name]
         if v.type == "Real":
             self.fmu.setReal([v.valueReference], [float(value)])
-        elif v.type == "Integer":
+        elif v.type in ("Integer", "Enumeration"):
             self.fmu.setInteger([v.valueReference], [int(value)])
         else:
             self.fmu.setBoolean([v.valueReference], [bool(value)])

@@ -47,6 +47,9 @@ const BRAKE_SHARE: f64 = 0.6;
 /// The smallest jump of the velocity feed-forward between two measurements that is always
 /// shaped [m/s] (a smaller one is shaped if faster than the acceleration limit).
 const VEL_JUMP: f64 = 0.02;
+/// A measured position [m] or heading [rad] that moves more than this between two measurements
+/// is not a flight but a measurement connected late (Shaper::shape).
+const REANCHOR: f64 = 0.5;
 /// Below these the offset is zero (and the input passes unchanged again).
 const REST: [f64; 3] = [1e-4, 1e-3, 1e-2];
 
@@ -118,6 +121,8 @@ pub struct Shaper {
     pub last: Option<([f64; 4], Vector3<f64>, Vector3<f64>)>,
     /// ticks since that measurement
     pub since: u32,
+    /// the position and heading measured then
+    pub here: [f64; 4],
 }
 
 impl Shaper {
@@ -127,10 +132,18 @@ impl Shaper {
         self.since = self.since.saturating_add(1);
         if fresh {
             let raw = [inp.r[0], inp.r[1], inp.r[2], inp.psi_ref];
+            let here = [inp.pos[0], inp.pos[1], inp.pos[2], inp.euler[2]];
+            // A measurement that jumps (a master that connects the plant's outputs only after
+            // the controller's initialization: tick 0 saw the start values) anchors the shaped
+            // reference again, as at the first tick.
+            let jumped = (0..4).any(|i| (here[i] - self.here[i]).abs() > REANCHOR);
+            if jumped && self.last.is_some() {
+                (self.xy, self.z, self.psi, self.last) = Default::default();
+            }
+            self.here = here;
             match self.last {
                 // The first tick: a reference away from the vehicle is a jump from where it is.
                 None => {
-                    let here = [inp.pos[0], inp.pos[1], inp.pos[2], inp.euler[2]];
                     self.take(lim, |i| raw[i] - here[i], |_| f64::INFINITY);
                 }
                 Some((prev, prev_dr, prev_ddr)) => {
@@ -331,6 +344,19 @@ mod tests {
         assert!(shaped > 100, "{shaped} ticks shaped");
         // (the offset of the lag, a few mm, returns along the final approach)
         assert!(sh.xy.off.norm() < 1e-3 && sh.xy.vel.norm() < 1e-3, "{:?}", sh.xy);
+    }
+
+    #[test]
+    fn a_measurement_connected_after_the_first_tick_anchors_the_reference_again() {
+        // tick 0 sees the start values (z = 0), the next the vehicle hovering at z_ref = 1
+        let (lim, ts) = (limits(), 1e-3);
+        let mut sh = Shaper::default();
+        let mut first = hover(0.0);
+        first.pos[2] = 0.0;
+        assert!(sh.shape(&lim, &first, true, ts).r[2].abs() < 1e-6);
+        for _ in 0..10 {
+            assert_eq!(sh.shape(&lim, &hover(0.0), true, ts), hover(0.0));
+        }
     }
 
     #[test]
