@@ -529,6 +529,20 @@ pub fn declared_dependencies(
     }
 }
 
+/// An output's dependencies as ModelStructure lists them: with Model Exchange, an output that
+/// declares none depends on the continuous states (the knowns the model computes it from, in
+/// both interfaces), else as declared (declared_dependencies).
+pub fn me_output_dependencies(
+    v: &Variable,
+    output: bool,
+    me: Option<&crate::MeInfo>,
+) -> (Option<&'static [u32]>, Option<&'static [DependencyKind]>) {
+    match me {
+        Some(m) if output && v.dependencies.is_none() => (Some(m.state_vrs()), None),
+        _ => declared_dependencies(v, output),
+    }
+}
+
 fn esc(s: &str) -> String {
     quick_xml::escape::escape(s).into_owned()
 }

@@ -8,24 +8,10 @@ pub use fmi_core::xml::{
 };
 use fmi_core::xml::{checked_model_exchange, ModelExchangeHeader};
 use fmi_core::xml::{
-    declared_dependencies, dependency_text, ev, model_description_skeleton, variable_attributes, BytesEnd, BytesStart,
+    dependency_text, ev, me_output_dependencies, model_description_skeleton, variable_attributes, BytesEnd, BytesStart,
     BytesText, Event, Header, XmlWriter,
 };
-use fmi_core::{DependencyKind, MeInfo, Model, Start, Variable};
-
-/// An output's dependencies as ModelStructure lists them: with Model Exchange, an output that
-/// declares none depends on the continuous states (the knowns the model computes it from, in
-/// both interfaces), else as declared (fmi_core::xml::declared_dependencies).
-pub fn me_output_dependencies(
-    v: &Variable,
-    output: bool,
-    me: Option<&MeInfo>,
-) -> (Option<&'static [u32]>, Option<&'static [DependencyKind]>) {
-    match me {
-        Some(m) if output && v.dependencies.is_none() => (Some(m.state_vrs()), None),
-        _ => declared_dependencies(v, output),
-    }
-}
+use fmi_core::{MeInfo, Model, Start, Variable};
 
 /// The CoSimulation capability flags of every FMU of this runtime.
 const CO_SIMULATION: [(&str, &str); 10] = [

@@ -7,24 +7,11 @@
 //! `InitialUnknown` elements that name value references, and dependencies as value references.
 
 use fmi_core::xml::{
-    check_table, declared_dependencies, dependency_text, documentation_html_for, ev, model_description_skeleton,
-    type_attributes, variable_attributes, BytesEnd, BytesStart, Event, Header, XmlWriter,
+    check_table, dependency_text, documentation_html_for, ev, model_description_skeleton, type_attributes,
+    variable_attributes, BytesEnd, BytesStart, Event, Header, XmlWriter,
 };
-use fmi_core::xml::{checked_model_exchange, ModelExchangeHeader};
-use fmi_core::{Causality, DependencyKind, MeInfo, Model, Start, Terminal, Variable};
-
-/// An output's dependencies: with Model Exchange, one that declares none depends on the
-/// continuous states (in both interfaces), else as declared.
-fn fmi2_like_dependencies(
-    v: &Variable,
-    output: bool,
-    me: Option<&MeInfo>,
-) -> (Option<&'static [u32]>, Option<&'static [DependencyKind]>) {
-    match me {
-        Some(m) if output && v.dependencies.is_none() => (Some(m.state_vrs()), None),
-        _ => declared_dependencies(v, output),
-    }
-}
+use fmi_core::xml::{checked_model_exchange, me_output_dependencies, ModelExchangeHeader};
+use fmi_core::{Causality, MeInfo, Model, Start, Terminal, Variable};
 
 use crate::instance::{instantiation_token, variables_with_time, Ty};
 
@@ -131,7 +118,7 @@ fn model_structure<M: Model>(w: &mut XmlWriter, me: Option<&MeInfo>) {
                 ev(w, Event::Empty(u));
                 continue;
             }
-            if let (Some(deps), kinds) = fmi2_like_dependencies(v, outputs, me) {
+            if let (Some(deps), kinds) = me_output_dependencies(v, outputs, me) {
                 let (vrs, kinds) = dependency_text(deps, kinds, |vr| vr as usize);
                 u.push_attribute(("dependencies", vrs.as_str()));
                 if let Some(k) = kinds {
