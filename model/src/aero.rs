@@ -6,6 +6,8 @@
 use nalgebra::{UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
+use crate::{norm, Real};
+
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Aero {
     /// Rotor drag dx, dy, dz along the body axes [N s/m]
@@ -22,9 +24,9 @@ impl Aero {
 
     /// The world-frame drag force [N] on a body of attitude `r` (body to world) moving at
     /// `v_air` [m/s, world] through the air.
-    pub fn force(&self, r: &UnitQuaternion<f64>, v_air: &Vector3<f64>) -> Vector3<f64> {
+    pub fn force<T: Real>(&self, r: &UnitQuaternion<T>, v_air: &Vector3<T>) -> Vector3<T> {
         let vb = r.inverse_transform_vector(v_air);
-        let fb = -(self.rotor_drag + self.parasitic * vb.norm()).component_mul(&vb);
+        let fb = -(self.rotor_drag.cast::<T>() + self.parasitic.cast::<T>() * norm(&vb)).component_mul(&vb);
         r * fb
     }
 
@@ -50,7 +52,7 @@ mod tests {
     fn drag_forces_match_their_formulas() {
         let a = Aero { rotor_drag: Vector3::new(0.3, 0.2, 0.5), parasitic: Vector3::new(0.01, 0.02, 0.04) };
         // Level: the body axes are the world axes.
-        let v = Vector3::new(3.0, -4.0, 1.0);
+        let v = Vector3::new(3.0f64, -4.0, 1.0);
         let f = a.force(&UnitQuaternion::identity(), &v);
         let n = v.norm();
         let want = Vector3::new(-(0.3 + 0.01 * n) * 3.0, (0.2 + 0.02 * n) * 4.0, -(0.5 + 0.04 * n) * 1.0);

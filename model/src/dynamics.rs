@@ -9,7 +9,7 @@
 use nalgebra::{Quaternion, SVector, UnitQuaternion, Vector3, Vector4};
 
 use crate::aero::Aero;
-use crate::Vehicle;
+use crate::{k, Real, Vehicle};
 
 /// The angular rows of eq. (1): (phi'', theta'', psi'') under the torques `tau` with Euler
 /// rates `de` and the residual rotor speed `omega` (signs as restored in docs/equations.md).
@@ -28,8 +28,8 @@ pub fn known_accelerations(v: &Vehicle, de: &Vector3<f64>, omega: f64) -> Vector
 }
 
 /// The translational drag of eq. (1) as an acceleration, -K v / m.
-pub fn drag_acceleration(v: &Vehicle, vel: &Vector3<f64>) -> Vector3<f64> {
-    -vel.component_mul(&v.k_tr) / v.m
+pub fn drag_acceleration<T: Real>(v: &Vehicle, vel: &Vector3<T>) -> Vector3<T> {
+    -vel.component_mul(&v.k_tr.cast::<T>()) / k::<T>(v.m)
 }
 
 /// One classical Runge-Kutta step of length `h` of x' = f(x) (the plant's integrator, and the
@@ -55,30 +55,31 @@ pub fn rigid_body_rhs(v: &Vehicle, u: &Vector4<f64>, om: f64, s: &SVector<f64, 1
 /// The same in the wind `wind` [m/s, world]: the drag of eq. (1) and the drag `aero` act against
 /// the airspeed v - wind. In still air without `aero` it is [`rigid_body_rhs`] to the bit (v - 0
 /// is v, and a zero `aero` is not added).
-pub fn rigid_body_rhs_in_air(
+pub fn rigid_body_rhs_in_air<T: Real>(
     v: &Vehicle,
     aero: &Aero,
-    wind: &Vector3<f64>,
-    u: &Vector4<f64>,
-    om: f64,
-    s: &SVector<f64, 13>,
-) -> SVector<f64, 13> {
+    wind: &Vector3<T>,
+    u: &Vector4<T>,
+    om: T,
+    s: &SVector<T, 13>,
+) -> SVector<T, 13> {
     let q = Quaternion::new(s[6], s[7], s[8], s[9]);
     let w = Vector3::new(s[10], s[11], s[12]);
     let vel = Vector3::new(s[3], s[4], s[5]);
     let v_air = vel - wind;
     // Thrust axis R e3 from the (not exactly unit inside RK4 stages) quaternion, normalised.
     let uq = UnitQuaternion::from_quaternion(q);
-    let mut acc = (uq * Vector3::z()) * (u[0] / v.m) + drag_acceleration(v, &v_air) - Vector3::z() * v.g;
+    let mut acc =
+        (uq * Vector3::z()) * (u[0] / k::<T>(v.m)) + drag_acceleration(v, &v_air) - Vector3::z() * k::<T>(v.g);
     if !aero.is_zero() {
-        acc += aero.force(&uq, &v_air) / v.m;
+        acc += aero.force(&uq, &v_air) / k::<T>(v.m);
     }
-    let inertia = v.inertia();
-    let h = inertia.component_mul(&w) + Vector3::z() * (v.j_m * om);
+    let inertia = v.inertia().cast::<T>();
+    let h = inertia.component_mul(&w) + Vector3::z() * (k::<T>(v.j_m) * om);
     let tau = Vector3::new(u[1], u[2], u[3]);
-    let dw = (tau - w.cross(&h) - v.k_rot.component_mul(&w)).component_div(&inertia);
-    let dq = q * Quaternion::new(0.0, w[0], w[1], w[2]) * 0.5;
-    let mut d = SVector::<f64, 13>::zeros();
+    let dw = (tau - w.cross(&h) - v.k_rot.cast::<T>().component_mul(&w)).component_div(&inertia);
+    let dq = q * Quaternion::new(T::zero(), w[0], w[1], w[2]) * k::<T>(0.5);
+    let mut d = SVector::<T, 13>::zeros();
     d.fixed_rows_mut::<3>(0).copy_from(&vel);
     d.fixed_rows_mut::<3>(3).copy_from(&acc);
     d[6] = dq.w;

@@ -3,6 +3,8 @@
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
+use crate::{k, Real};
+
 /// The rotation body -> world of ZYX Euler angles; its third column is the thrust direction.
 pub fn rotation_zyx(e: &Vector3<f64>) -> Matrix3<f64> {
     *UnitQuaternion::from_euler_angles(e[0], e[1], e[2]).to_rotation_matrix().matrix()
@@ -16,11 +18,12 @@ pub fn body_from_euler_rates(e: &Vector3<f64>, de: &Vector3<f64>) -> Vector3<f64
 }
 
 /// ZYX Euler angle rates from the body rates `w`.
-pub fn euler_rates_from_body(e: &Vector3<f64>, w: &Vector3<f64>) -> Vector3<f64> {
+pub fn euler_rates_from_body<T: Real>(e: &Vector3<T>, w: &Vector3<T>) -> Vector3<T> {
     let (sp, cp) = e[0].sin_cos();
     let (st, ct) = e[1].sin_cos();
     // Singular at theta = +-90 degrees (a tumbling vehicle): kept finite rather than Inf.
-    let ct = if ct.abs() < 1e-9 { 1e-9f64.copysign(ct) } else { ct };
+    let tiny = k::<T>(1e-9);
+    let ct = if ct.abs() < tiny { tiny.copysign(ct) } else { ct };
     let a = w[1] * sp + w[2] * cp;
     Vector3::new(w[0] + a * st / ct, w[1] * cp - w[2] * sp, a / ct)
 }

@@ -16,3 +16,26 @@ pub mod motor;
 pub mod vehicle;
 
 pub use vehicle::{Vehicle, VehicleParam, VEHICLE_PARAMS};
+
+/// The scalar the plant's equations are written in: f64 for the simulation, a dual number for
+/// their exact derivatives (the plant's Jacobian, docs/model_exchange.md). The equations are
+/// written once, generic over it; for f64 they are the same operations as written.
+pub trait Real: nalgebra::RealField + Copy {}
+impl<T: nalgebra::RealField + Copy> Real for T {}
+
+/// A constant (a parameter) in the scalar `T`.
+#[inline(always)]
+pub fn k<T: Real>(x: f64) -> T {
+    nalgebra::convert(x)
+}
+
+/// |v|, with the derivative 0 at v = 0 (where |v| has none: the drag |v| v and the floors that
+/// use it are flat there).
+#[inline]
+pub fn norm<T: Real>(v: &nalgebra::Vector3<T>) -> T {
+    if v.norm_squared() == T::zero() {
+        T::zero()
+    } else {
+        v.norm()
+    }
+}

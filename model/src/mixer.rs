@@ -4,7 +4,7 @@
 
 use nalgebra::{Matrix4, Vector4};
 
-use crate::Vehicle;
+use crate::{k, Real, Vehicle};
 
 /// Eq. (2) as a matrix E (wrench = E F).
 pub fn e_matrix(l: f64, d_over_b: f64) -> Matrix4<f64> {
@@ -19,9 +19,9 @@ pub fn e_matrix(l: f64, d_over_b: f64) -> Matrix4<f64> {
 }
 
 /// Eq. (2) applied: the wrench of the thrusts `f`.
-pub fn wrench(v: &Vehicle, f: &Vector4<f64>) -> Vector4<f64> {
-    let k = v.d_over_b();
-    Vector4::new(f.sum(), v.l * (f[3] - f[1]), v.l * (f[2] - f[0]), k * (f[0] - f[1] + f[2] - f[3]))
+pub fn wrench<T: Real>(v: &Vehicle, f: &Vector4<T>) -> Vector4<T> {
+    let (l, d_b) = (k::<T>(v.l), k::<T>(v.d_over_b()));
+    Vector4::new(f.sum(), l * (f[3] - f[1]), l * (f[2] - f[0]), d_b * (f[0] - f[1] + f[2] - f[3]))
 }
 
 /// The inverse of eq. (2), E^-1 (None if the vehicle's L or d/b make E singular).

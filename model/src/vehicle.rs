@@ -115,8 +115,11 @@ impl Vehicle {
 
     /// Residual rotor speed Omega = w2 + w4 - w1 - w3, with w_i = sign(F_i) sqrt(|F_i| / b)
     /// (docs/equations.md: the paper's printed pairing does not match counter-rotating rotors).
-    pub fn omega_r(&self, f: &nalgebra::Vector4<f64>) -> f64 {
-        let w = f.map(|fi| fi.signum() * (fi.abs() / self.b).sqrt());
+    /// A stopped rotor (F_i = 0, with its sign) turns at 0; the derivative of its speed, unbounded
+    /// there, is taken as 0 (the plant's Jacobian: a lost rotor stays stopped).
+    pub fn omega_r<T: crate::Real>(&self, f: &nalgebra::Vector4<T>) -> T {
+        let b = crate::k::<T>(self.b);
+        let w = f.map(|fi| if fi == T::zero() { fi * T::zero() } else { fi.signum() * (fi.abs() / b).sqrt() });
         w[1] + w[3] - w[0] - w[2]
     }
 }

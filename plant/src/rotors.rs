@@ -7,6 +7,7 @@
 //! sub-step (a time constant 0: no lag in that direction).
 
 use nalgebra::Vector4;
+use quad_model::{k, Real};
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -55,11 +56,11 @@ impl Rotors {
     }
 
     /// The thrusts of the lagged commands `lagged` with the losses and offsets.
-    pub fn thrust(&self, lagged: &Vector4<f64>, loss: &Vector4<f64>, offset: &Vector4<f64>) -> Vector4<f64> {
+    pub fn thrust<T: Real>(&self, lagged: &Vector4<T>, loss: &Vector4<T>, offset: &Vector4<T>) -> Vector4<T> {
         let mut f = Vector4::zeros();
         for i in 0..4 {
-            let raw = (1.0 - loss[i]) * lagged[i] - offset[i];
-            f[i] = if self.limits { raw.clamp(0.0, self.f_max) } else { raw };
+            let raw = (T::one() - loss[i]) * lagged[i] - offset[i];
+            f[i] = if self.limits { raw.clamp(T::zero(), k(self.f_max)) } else { raw };
         }
         f
     }

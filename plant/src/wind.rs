@@ -15,6 +15,7 @@ use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 use crate::sim::Environment;
+use quad_model::{k, norm, Real};
 
 /// One foot [m]
 pub const FT: f64 = 0.3048;
@@ -33,12 +34,12 @@ pub const W20_SEVERE: f64 = 45.0 * KNOT;
 
 /// The intensities sigma_u, sigma_v, sigma_w [m/s] and scale lengths L_u, L_v, L_w [m] of the
 /// low-altitude Dryden model (MIL-F-8785C) at altitude `h` [m] for the wind `w20` [m/s] at 20 ft.
-pub fn dryden_low_altitude(h: f64, w20: f64) -> (Vector3<f64>, Vector3<f64>) {
-    let h = h.clamp(H_MIN, H_MAX);
-    let k = 0.177 + 0.000823 * (h / FT);
-    let sigma_w = 0.1 * w20;
-    let sigma_u = sigma_w / k.powf(0.4);
-    let l_u = h / k.powf(1.2);
+pub fn dryden_low_altitude<T: Real>(h: T, w20: f64) -> (Vector3<T>, Vector3<T>) {
+    let h = h.clamp(k(H_MIN), k(H_MAX));
+    let kh = k::<T>(0.177) + k::<T>(0.000823) * (h / k(FT));
+    let sigma_w = k::<T>(0.1 * w20);
+    let sigma_u = sigma_w / kh.powf(k(0.4));
+    let l_u = h / kh.powf(k(1.2));
     (Vector3::new(sigma_u, sigma_u, sigma_w), Vector3::new(l_u, l_u, h))
 }
 
@@ -165,20 +166,20 @@ impl Wind {
     }
 
     /// The mean wind at altitude `h` [m/s, world].
-    pub fn mean(&self, h: f64) -> Vector3<f64> {
+    pub fn mean<T: Real>(&self, h: T) -> Vector3<T> {
         let e = &self.env;
         let speed = if e.wind_shear {
-            let h = h.clamp(H_MIN, H_MAX);
-            e.wind_speed * (h / e.wind_z0).ln() / (H_REF / e.wind_z0).ln()
+            let h = h.clamp(k(H_MIN), k(H_MAX));
+            k::<T>(e.wind_speed) * (h / k(e.wind_z0)).ln() / k((H_REF / e.wind_z0).ln())
         } else {
-            e.wind_speed
+            k(e.wind_speed)
         };
-        towards(e.wind_from) * speed
+        towards(e.wind_from).cast::<T>() * speed
     }
 
     /// The turbulence at altitude `h` [m/s, world]: u along the mean wind's direction, v
     /// across it, w up.
-    pub fn turbulence(&self, h: f64) -> Vector3<f64> {
+    pub fn turbulence<T: Real>(&self, h: T) -> Vector3<T> {
         if !self.turbulent() {
             return Vector3::zeros();
         }
@@ -186,36 +187,41 @@ impl Wind {
         let eu = towards(self.env.wind_from);
         let ev = Vector3::z().cross(&eu);
         let t = &self.turb;
-        eu * (sigma[0] * t[0])
-            + ev * (sigma[1] * transverse_output([t[1], t[2]]))
-            + Vector3::z() * (sigma[2] * transverse_output([t[3], t[4]]))
+        eu.cast::<T>() * (sigma[0] * k(t[0]))
+            + ev.cast::<T>() * (sigma[1] * k(transverse_output([t[1], t[2]])))
+            + Vector3::z() * (sigma[2] * k(transverse_output([t[3], t[4]])))
     }
 
     /// The gust's 1-cosine profile at `s` metres past its start: up over gust_length, held over
     /// gust_hold (for ever if negative, MIL-F-8785C's form), down over gust_length.
-    pub fn gust_profile(&self, s: f64) -> f64 {
+    pub fn gust_profile<T: Real>(&self, s: T) -> T {
         let (a, d, hold) = (self.env.gust_amplitude, self.env.gust_length, self.env.gust_hold);
-        let pi = std::f64::consts::PI;
-        if s <= 0.0 {
-            0.0
-        } else if s < d {
-            0.5 * a * (1.0 - (pi * s / d).cos())
-        } else if hold < 0.0 || s < d + hold {
-            a
-        } else if s < 2.0 * d + hold {
-            0.5 * a * (1.0 + (pi * (s - d - hold) / d).cos())
+        let (pi, half_a) = (k::<T>(std::f64::consts::PI), k::<T>(0.5 * a));
+        if s <= T::zero() {
+            T::zero()
+        } else if s < k(d) {
+            half_a * (T::one() - (pi * s / k(d)).cos())
+        } else if hold < 0.0 || s < k(d + hold) {
+            k(a)
+        } else if s < k(2.0 * d + hold) {
+            half_a * (T::one() + (pi * (s - k(d) - k(hold)) / k(d)).cos())
         } else {
-            0.0
+            T::zero()
         }
     }
 
     /// The gust now [m/s, world].
     pub fn gust(&self) -> Vector3<f64> {
+        self.gust_at(self.gust_s)
+    }
+
+    /// The gust `s` metres past its start [m/s, world].
+    pub fn gust_at<T: Real>(&self, s: T) -> Vector3<T> {
         if !self.gusty() {
             return Vector3::zeros();
         }
         let (se, ce) = self.env.gust_elevation.sin_cos();
-        (towards(self.env.gust_from) * ce + Vector3::z() * se) * self.gust_profile(self.gust_s)
+        (towards(self.env.gust_from) * ce + Vector3::z() * se).cast::<T>() * self.gust_profile(s)
     }
 
     /// The wind at a vehicle at `pos` [m/s, world]. Only the parts configured are summed, so
@@ -226,6 +232,11 @@ impl Wind {
 
     /// The same with the wind input `input` in place of the one held.
     pub fn at_with(&self, pos: &Vector3<f64>, input: &Vector3<f64>) -> Vector3<f64> {
+        self.at_gust(pos, input, self.gust_s)
+    }
+
+    /// The same with the gust `gust_s` metres past its start.
+    pub fn at_gust<T: Real>(&self, pos: &Vector3<T>, input: &Vector3<T>, gust_s: T) -> Vector3<T> {
         let mut w = Vector3::zeros();
         if self.env.wind_speed != 0.0 {
             w += self.mean(pos[2]);
@@ -234,14 +245,14 @@ impl Wind {
             w += self.turbulence(pos[2]);
         }
         if self.gusty() {
-            w += self.gust();
+            w += self.gust_at(gust_s);
         }
         w + input
     }
 
     /// The speed at which a vehicle at `pos` moving at `vel` crosses the frozen field [m/s].
-    pub fn advection_speed(&self, pos: &Vector3<f64>, vel: &Vector3<f64>) -> f64 {
-        (vel - self.mean(pos[2])).norm().max(self.env.advection_min_speed)
+    pub fn advection_speed<T: Real>(&self, pos: &Vector3<T>, vel: &Vector3<T>) -> T {
+        norm(&(vel - self.mean(pos[2]))).max(k(self.env.advection_min_speed))
     }
 
     /// Advances the turbulence and the gust over a sub-step of `h` from time `t` since the
@@ -324,7 +335,7 @@ mod tests {
     fn the_turbulence_has_the_intensities_and_scale_lengths_of_the_specification() {
         // 1000 km of turbulence: 27,000 longitudinal scale lengths, 200,000 vertical ones.
         let x = samples(1_000_000, 11);
-        let (sigma, l) = dryden_low_altitude(5.0, W20_MODERATE);
+        let (sigma, l) = dryden_low_altitude(5.0f64, W20_MODERATE);
         let longitudinal = |d: f64| (-d).exp();
         let transverse = |d: f64| (-d).exp() * (1.0 - d / 2.0);
         for (i, name) in ["u", "v", "w"].iter().enumerate() {
@@ -365,8 +376,8 @@ mod tests {
         // Flying at 8 m/s into a 3 m/s wind from ahead (+x), with the floor raised.
         let e = Environment { wind_speed: 3.0, advection_min_speed: 2.0, ..env() };
         let head = Wind::new(&e, 1);
-        assert!((head.advection_speed(&pos, &Vector3::new(8.0, 0.0, 0.0)) - 11.0).abs() < 1e-12);
-        assert!((head.advection_speed(&pos, &Vector3::new(-3.0, 0.0, 0.0)) - 2.0).abs() < 1e-12, "drifting");
+        assert!((head.advection_speed(&pos, &Vector3::new(8.0f64, 0.0, 0.0)) - 11.0).abs() < 1e-12);
+        assert!((head.advection_speed(&pos, &Vector3::new(-3.0f64, 0.0, 0.0)) - 2.0).abs() < 1e-12, "drifting");
     }
 
     #[test]
@@ -429,7 +440,7 @@ mod tests {
 
     #[test]
     fn the_specification_at_5_m_in_moderate_turbulence() {
-        let (sigma, l) = dryden_low_altitude(5.0, W20_MODERATE);
+        let (sigma, l) = dryden_low_altitude(5.0f64, W20_MODERATE);
         assert!((sigma[2] - 1.543).abs() < 1e-3, "{sigma}");
         assert!((sigma[0] - 3.0).abs() < 0.01 && sigma[1] == sigma[0], "{sigma}");
         assert!((l[0] - 36.6).abs() < 0.1 && l[1] == l[0] && l[2] == 5.0, "{l}");

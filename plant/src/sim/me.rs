@@ -14,14 +14,17 @@
 //! dynamics, rotors, ground, fault and wind hold the states, and `elapsed` is the time since
 //! the start. What Model Exchange keeps beside it is in [`MeState`].
 
-use nalgebra::{SVector, Vector3, Vector4};
+use nalgebra::{Quaternion, SVector, UnitQuaternion, Vector3, Vector4};
+use num_dual::Dual64;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 use super::{Measurement, Sim, SimEvent};
 use crate::{unwrap_near, Dynamics, CRASH_TILT};
 use quad_model::dynamics::rigid_body_rhs_in_air;
+use quad_model::kinematics::euler_rates_from_body;
 use quad_model::mixer::wrench;
+use quad_model::{k, norm, Real};
 
 /// The number of continuous states.
 pub const N_STATES: usize = 18;
@@ -32,6 +35,13 @@ pub const NORM_GAIN: f64 = 1.0;
 /// The tolerance of a time event [s] (a fraction of any sub-step).
 const EVENT_TOL: f64 = 1e-9;
 
+/// The number of inputs, in the order of their value references: F_cmd_1..4, loss_1..4,
+/// F_offset_1..4, wind_x, wind_y, wind_z.
+pub const N_INPUTS: usize = 15;
+/// The continuous outputs of [`Sim::me_outputs`], in the order of their value references: x, y,
+/// z, their rates, phi, theta, psi, their rates, p, q, r, F_1..4, wind_at_x..z, airspeed.
+pub const N_OUTPUTS: usize = 23;
+
 /// The inputs the right-hand side reads (held by the importer between its calls).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Inputs {
@@ -39,6 +49,24 @@ pub struct Inputs {
     pub loss: Vector4<f64>,
     pub offset: Vector4<f64>,
     pub wind: Vector3<f64>,
+}
+
+impl Inputs {
+    /// The inputs as one vector, in the order of their value references.
+    pub fn to_vector(&self) -> SVector<f64, N_INPUTS> {
+        let mut u = SVector::<f64, N_INPUTS>::zeros();
+        u.fixed_rows_mut::<4>(0).copy_from(&self.cmd);
+        u.fixed_rows_mut::<4>(4).copy_from(&self.loss);
+        u.fixed_rows_mut::<4>(8).copy_from(&self.offset);
+        u.fixed_rows_mut::<3>(12).copy_from(&self.wind);
+        u
+    }
+}
+
+/// The commands, losses, offsets and wind of an input vector.
+fn split<T: Real>(u: &SVector<T, N_INPUTS>) -> (Vector4<T>, Vector4<T>, Vector4<T>, Vector3<T>) {
+    let v4 = |i: usize| Vector4::new(u[i], u[i + 1], u[i + 2], u[i + 3]);
+    (v4(0), v4(4), v4(8), Vector3::new(u[12], u[13], u[14]))
 }
 
 /// What Model Exchange keeps beside the [`Sim`].
@@ -132,91 +160,137 @@ impl Sim {
     }
 
     /// The losses in force: the inputs' and the scheduled fault's once it acts.
-    fn me_loss(&self, loss_in: &Vector4<f64>) -> Vector4<f64> {
+    fn me_loss<T: Real>(&self, loss_in: &Vector4<T>) -> Vector4<T> {
         let mut loss = *loss_in;
         let (rotor, _, l_fault) = self.fault;
         if rotor > 0 && self.fault_active {
-            loss[rotor - 1] = 1.0 - (1.0 - loss[rotor - 1]) * (1.0 - l_fault);
+            loss[rotor - 1] = T::one() - (T::one() - loss[rotor - 1]) * k(1.0 - l_fault);
         }
         loss
     }
 
     /// The time constant each rotor's lag follows now (0: none, its speed follows the command).
-    fn me_tau(&self, cmd: &Vector4<f64>) -> Vector4<f64> {
+    fn me_tau<T: Real>(&self, cmd: &Vector4<T>, lagged: &Vector4<T>) -> Vector4<f64> {
         let r = &self.quad.rotors;
-        Vector4::from_fn(|i, _| if cmd[i] < r.lagged[i] { r.tau_down } else { r.tau })
+        Vector4::from_fn(|i, _| if cmd[i] < lagged[i] { r.tau_down } else { r.tau })
     }
 
     /// The lagged commands in effect: the lag's state, or the command itself without a lag.
-    fn me_effective(&self, cmd: &Vector4<f64>) -> Vector4<f64> {
-        let tau = self.me_tau(cmd);
-        Vector4::from_fn(|i, _| if tau[i] > 0.0 { self.quad.rotors.lagged[i] } else { cmd[i] })
+    fn me_effective<T: Real>(&self, cmd: &Vector4<T>, lagged: &Vector4<T>) -> Vector4<T> {
+        let tau = self.me_tau(cmd, lagged);
+        Vector4::from_fn(|i, _| if tau[i] > 0.0 { lagged[i] } else { cmd[i] })
+    }
+
+    /// The thrusts produced with the lag's state `lagged` and the inputs `u` (in the order of
+    /// their value references).
+    fn me_thrust_of<T: Real>(&self, lagged: &Vector4<T>, u: &SVector<T, N_INPUTS>) -> Vector4<T> {
+        if self.quad.ground.crashed {
+            return Vector4::zeros();
+        }
+        let (cmd, loss, offset, _) = split(u);
+        self.quad.rotors.thrust(&self.me_effective(&cmd, lagged), &self.me_loss(&loss), &offset)
     }
 
     /// The thrusts produced now.
     pub fn me_thrust(&self, u: &Inputs) -> Vector4<f64> {
-        if self.quad.ground.crashed {
-            return Vector4::zeros();
-        }
-        self.quad.rotors.thrust(&self.me_effective(&u.cmd), &self.me_loss(&u.loss), &u.offset)
+        self.me_thrust_of(&self.quad.rotors.lagged, &u.to_vector())
     }
 
-    /// At rest on the ground: not lifting off (as Quad::substep decides it).
-    fn me_resting(&self, f: &Vector4<f64>, z: f64) -> bool {
+    /// At rest on the ground: not lifting off (as Quad::substep decides it), with the thrusts `f`
+    /// and the attitude of the states `x`.
+    fn me_resting<T: Real>(&self, f: &Vector4<T>, x: &SVector<T, N_STATES>) -> bool {
         let g = &self.quad.ground;
         let v = &self.quad.vehicle;
-        g.crashed || (g.enabled && g.on_ground && z <= 0.0 && f.sum() * self.quad.dyn_.thrust_axis()[2] <= v.m * v.g)
+        let q = UnitQuaternion::new_unchecked(Quaternion::new(x[6], x[7], x[8], x[9]));
+        g.crashed || (g.enabled && g.on_ground && x[2] <= T::zero() && f.sum() * (q * Vector3::z())[2] <= k(v.m * v.g))
+    }
+
+    /// The state vector.
+    pub fn me_state_vector(&self) -> SVector<f64, N_STATES> {
+        let mut x = SVector::<f64, N_STATES>::zeros();
+        self.me_states(x.as_mut_slice());
+        x
     }
 
     /// The derivatives into `dx` (N_STATES long). Between events the plant is autonomous: the
     /// time (`_elapsed`, since the start) acts through the time events only.
     pub fn me_derivatives(&self, me: &MeState, u: &Inputs, _elapsed: f64, dx: &mut [f64]) {
-        dx.fill(0.0);
+        dx.copy_from_slice(self.me_rhs(me, &self.me_state_vector(), &u.to_vector()).as_slice());
+    }
+
+    /// The right-hand side at the states `x` with the inputs `u`, in any scalar (f64, or a dual
+    /// number for the Jacobian: [`Sim::me_jvp`]). The discrete part (crashed, on the ground, the
+    /// fault, the gust started, the reaction until its event) is the plant's.
+    pub fn me_rhs<T: Real>(
+        &self,
+        me: &MeState,
+        x: &SVector<T, N_STATES>,
+        u: &SVector<T, N_INPUTS>,
+    ) -> SVector<T, N_STATES> {
+        let mut dx = SVector::<T, N_STATES>::zeros();
         if self.quad.ground.crashed {
-            return;
+            return dx;
         }
-        let cmd = u.cmd;
-        let tau = self.me_tau(&cmd);
-        let lagged = self.quad.rotors.lagged;
-        let dlag = Vector4::from_fn(|i, _| if tau[i] > 0.0 { (cmd[i] - lagged[i]) / tau[i] } else { 0.0 });
-        dx[13..17].copy_from_slice(dlag.as_slice());
-        let Some(s) = rigid(&self.quad.dyn_).copied() else { return };
-        let f = self.me_thrust(u);
-        if self.me_resting(&f, s[2]) {
-            return;
+        let (cmd, _, _, wind_in) = split(u);
+        let lagged = Vector4::new(x[13], x[14], x[15], x[16]);
+        let tau = self.me_tau(&cmd, &lagged);
+        let dlag = Vector4::from_fn(|i, _| if tau[i] > 0.0 { (cmd[i] - lagged[i]) / k(tau[i]) } else { T::zero() });
+        dx.fixed_rows_mut::<4>(13).copy_from(&dlag);
+        if !self.me_rigid() {
+            return dx;
+        }
+        let s: SVector<T, 13> = x.fixed_rows::<13>(0).into_owned();
+        let f = self.me_thrust_of(&lagged, u);
+        if self.me_resting(&f, x) {
+            return dx;
         }
         let v = self.quad.vehicle;
         let mut w = wrench(&v, &f);
         if self.quad.rotors.reaction {
-            // The reaction on the body of the lagged rotors' acceleration, -J_m dOmega/dt (the
-            // rotors without a lag change speed at events: me_update).
-            let loss = self.me_loss(&u.loss);
-            let mut d_omega = 0.0;
-            for i in 0..4 {
-                let raw = (1.0 - loss[i]) * self.me_effective(&cmd)[i] - u.offset[i];
-                let clamped = self.quad.rotors.limits && !(0.0..=self.quad.rotors.f_max).contains(&raw);
-                if tau[i] > 0.0 && !clamped && f[i].abs() > 1e-12 {
-                    let sign = if i == 1 || i == 3 { 1.0 } else { -1.0 };
-                    d_omega += sign * (1.0 - loss[i]) * dlag[i] / (2.0 * (v.b * f[i].abs()).sqrt());
-                }
-            }
-            w[3] -= v.j_m * d_omega;
+            w[3] -= k::<T>(v.j_m) * self.me_d_omega(&f, &dlag, &tau, &lagged, u);
             // Until the time event that ends it: the right-hand side up to an event is the one
             // before it (its left limit).
-            w[3] += me.reaction;
+            w[3] += k(me.reaction);
         }
-        let wind = self.wind.at_with(&Vector3::new(s[0], s[1], s[2]), &u.wind);
+        let (pos, vel) = (Vector3::new(s[0], s[1], s[2]), Vector3::new(s[3], s[4], s[5]));
+        let wind = self.wind.at_gust(&pos, &wind_in, x[17]);
         let d = rigid_body_rhs_in_air(&v, &self.quad.aero, &wind, &w, v.omega_r(&f), &s);
-        dx[..13].copy_from_slice(d.as_slice());
+        dx.fixed_rows_mut::<13>(0).copy_from(&d);
         // Pull the quaternion's norm back to 1 (the solver does not keep it).
         let n2 = s[6] * s[6] + s[7] * s[7] + s[8] * s[8] + s[9] * s[9];
         for i in 6..10 {
-            dx[i] -= NORM_GAIN * (n2 - 1.0) * s[i];
+            dx[i] -= k::<T>(NORM_GAIN) * (n2 - T::one()) * s[i];
         }
         if me.gust_started {
-            let (pos, vel) = (self.quad.dyn_.pos(), self.quad.dyn_.vel());
             dx[17] = self.wind.advection_speed(&pos, &vel);
         }
+        dx
+    }
+
+    /// The rotors' acceleration dOmega/dt of the lagged rotors (the rotors without a lag change
+    /// speed at events: me_update), whose reaction on the body is -J_m dOmega/dt.
+    fn me_d_omega<T: Real>(
+        &self,
+        f: &Vector4<T>,
+        dlag: &Vector4<T>,
+        tau: &Vector4<f64>,
+        lagged: &Vector4<T>,
+        u: &SVector<T, N_INPUTS>,
+    ) -> T {
+        let (cmd, loss_in, offset, _) = split(u);
+        let (v, r) = (&self.quad.vehicle, &self.quad.rotors);
+        let loss = self.me_loss(&loss_in);
+        let eff = self.me_effective(&cmd, lagged);
+        let mut d_omega = T::zero();
+        for i in 0..4 {
+            let raw = (T::one() - loss[i]) * eff[i] - offset[i];
+            let clamped = r.limits && !(raw >= T::zero() && raw <= k(r.f_max));
+            if tau[i] > 0.0 && !clamped && f[i].abs() > k(1e-12) {
+                let sign = k::<T>(if i == 1 || i == 3 { 1.0 } else { -1.0 });
+                d_omega += sign * (T::one() - loss[i]) * dlag[i] / (k::<T>(2.0) * (k::<T>(v.b) * f[i].abs()).sqrt());
+            }
+        }
+        d_omega
     }
 
     /// The event indicators into `z` (N_INDICATORS long): the altitude (a touchdown where it
@@ -254,7 +328,7 @@ impl Sim {
         self.wind.input = u.wind;
         if !me.started {
             me.started = true;
-            me.spun = self.me_effective(&u.cmd).into();
+            me.spun = self.me_effective(&u.cmd, &self.quad.rotors.lagged).into();
             me.next_sample = 0.0;
         }
         let (rotor, t_fault, l_fault) = self.fault;
@@ -303,7 +377,7 @@ impl Sim {
         let f = self.me_thrust(u);
         let (z, vz) = (self.quad.dyn_.pos()[2], self.quad.dyn_.vel()[2]);
         if self.quad.ground.on_ground {
-            if !self.me_resting(&f, z) {
+            if !self.me_resting(&f, &self.me_state_vector()) {
                 self.quad.ground.on_ground = false;
             }
             return false;
@@ -332,8 +406,8 @@ impl Sim {
     /// losses now) spread over one sub-step of MAX_SUBSTEP from the event; true if the states
     /// changed.
     fn me_spin(&mut self, me: &mut MeState, u: &Inputs, elapsed: f64) -> bool {
-        let tau = self.me_tau(&u.cmd);
-        let eff = self.me_effective(&u.cmd);
+        let tau = self.me_tau(&u.cmd, &self.quad.rotors.lagged);
+        let eff = self.me_effective(&u.cmd, &self.quad.rotors.lagged);
         let before = Vector4::from_fn(|i, _| if tau[i] > 0.0 { eff[i] } else { me.spun[i] });
         let mut changed = false;
         for i in 0..4 {
@@ -396,30 +470,86 @@ impl Sim {
 
     /// What the sensors report now: the states' outputs plus the held noise sample.
     pub fn me_measure(&mut self, me: &MeState, u: &Inputs) -> Measurement {
-        let mut o = self.quad.dyn_.outputs();
         self.wind.input = u.wind;
-        let wind = self.wind_at_vehicle();
-        let airspeed = (o.vel - wind).norm();
-        for (k, x) in
-            [&mut o.pos, &mut o.vel, &mut o.euler, &mut o.euler_rates, &mut o.body_rates].into_iter().enumerate()
-        {
-            for j in 0..3 {
-                x[j] += me.noise[3 * k + j];
-            }
-        }
         let produced = self.me_thrust(u);
         self.quad.rotors.produced = produced;
-        Measurement {
-            pos: o.pos,
-            vel: o.vel,
-            euler: o.euler,
-            euler_rates: o.euler_rates,
-            body_rates: o.body_rates,
-            produced,
-            ground: self.quad.ground,
-            wind,
-            airspeed,
+        let ground = self.quad.ground;
+        if !self.me_rigid() {
+            // The paper's model has no Model Exchange states (its first event update refuses it):
+            // its outputs as they are, without the held noise.
+            let o = self.quad.dyn_.outputs();
+            let (pos, vel, euler, euler_rates, body_rates) = (o.pos, o.vel, o.euler, o.euler_rates, o.body_rates);
+            let (wind, airspeed) = (Vector3::zeros(), o.vel.norm());
+            return Measurement { pos, vel, euler, euler_rates, body_rates, produced, ground, wind, airspeed };
         }
+        let y = self.me_outputs(me, &self.me_state_vector(), &u.to_vector());
+        let v3 = |i: usize| Vector3::new(y[i], y[i + 1], y[i + 2]);
+        Measurement {
+            pos: v3(0),
+            vel: v3(3),
+            euler: v3(6),
+            euler_rates: v3(9),
+            body_rates: v3(12),
+            produced,
+            ground,
+            wind: v3(19),
+            airspeed: y[22],
+        }
+    }
+
+    /// The continuous outputs ([`N_OUTPUTS`]) of the rigid body at the states `x` with the
+    /// inputs `u`, in any scalar: the states' outputs plus the held noise sample, the thrusts,
+    /// the wind at the vehicle and the airspeed (without noise). The yaw follows the continuous
+    /// yaw (its turns are a constant).
+    pub fn me_outputs<T: Real>(
+        &self,
+        me: &MeState,
+        x: &SVector<T, N_STATES>,
+        u: &SVector<T, N_INPUTS>,
+    ) -> SVector<T, N_OUTPUTS> {
+        let psi_c = match self.quad.dyn_ {
+            Dynamics::RigidBody(_, c) => c,
+            Dynamics::Paper(_) => 0.0,
+        };
+        let q = UnitQuaternion::new_unchecked(Quaternion::new(x[6], x[7], x[8], x[9]));
+        let (phi, theta, psi) = q.euler_angles();
+        let psi_re: f64 = psi.to_subset_unchecked();
+        let tau = std::f64::consts::TAU;
+        let euler = Vector3::new(phi, theta, psi + k(tau * ((psi_c - psi_re) / tau).round()));
+        let (pos, vel, w) =
+            (Vector3::new(x[0], x[1], x[2]), Vector3::new(x[3], x[4], x[5]), Vector3::new(x[10], x[11], x[12]));
+        let wind = self.wind.at_gust(&pos, &Vector3::new(u[12], u[13], u[14]), x[17]);
+        let mut y = SVector::<T, N_OUTPUTS>::zeros();
+        for (j, part) in [pos, vel, euler, euler_rates_from_body(&euler, &w), w].iter().enumerate() {
+            for i in 0..3 {
+                y[3 * j + i] = part[i] + k(me.noise[3 * j + i]);
+            }
+        }
+        let lagged = Vector4::new(x[13], x[14], x[15], x[16]);
+        y.fixed_rows_mut::<4>(15).copy_from(&self.me_thrust_of(&lagged, u));
+        y.fixed_rows_mut::<3>(19).copy_from(&wind);
+        y[22] = norm(&(vel - wind));
+        y
+    }
+
+    /// The Jacobian of the right-hand side and of the outputs at the states and inputs now,
+    /// along the direction (`dx` of the states, `du` of the inputs): (J_f, J_y) (dx, du), exact
+    /// (forward-mode automatic differentiation of the same equations, dual numbers). Where a
+    /// branch decides (a clamped rotor, the ground, the lag's direction), the derivative is the
+    /// branch's in force now.
+    pub fn me_jvp(
+        &self,
+        me: &MeState,
+        u: &Inputs,
+        dx: &SVector<f64, N_STATES>,
+        du: &SVector<f64, N_INPUTS>,
+    ) -> (SVector<f64, N_STATES>, SVector<f64, N_OUTPUTS>) {
+        let (x, u) = (self.me_state_vector(), u.to_vector());
+        let xd = SVector::<Dual64, N_STATES>::from_fn(|i, _| Dual64::new(x[i], dx[i]));
+        let ud = SVector::<Dual64, N_INPUTS>::from_fn(|i, _| Dual64::new(u[i], du[i]));
+        let f = self.me_rhs(me, &xd, &ud);
+        let y = if self.me_rigid() { self.me_outputs(me, &xd, &ud) } else { SVector::zeros() };
+        (f.map(|v| v.eps), y.map(|v| v.eps))
     }
 
     /// Whether the plant integrates the rigid body (the states exist).
@@ -544,6 +674,116 @@ mod tests {
         assert!(d[5] > 0.0, "it lifts off as soon as the lift beats the weight");
         sim.me_update(&mut me, &high, 0.0, |_| {}).unwrap();
         assert!(!sim.quad.ground.on_ground);
+    }
+
+    /// A plant with every continuous effect on: the lag (slower braking), the reaction torque,
+    /// a partial fault acting, rotor and parasitic drag, a sheared mean wind and a gust under
+    /// way; the random state of `case` (in the air, away from the branches: the lag's direction,
+    /// the rotor limits, theta = +-90 degrees) and its inputs.
+    fn random_case(rng: &mut rand_chacha::ChaCha8Rng) -> (Sim, MeState, SVector<f64, N_STATES>, Inputs) {
+        use rand_distr::Uniform;
+        let mut r = |a: f64, b: f64| Uniform::new(a, b).unwrap().sample(&mut *rng);
+        let c = SimConfig { motor_tau: 0.02, fault: (2, 0.0, 0.4), ..config(5.0) };
+        let env = crate::sim::Environment {
+            wind_speed: 6.0,
+            wind_from: 0.7,
+            wind_shear: true,
+            gust_amplitude: 3.0,
+            gust_length: 20.0,
+            gust_hold: 5.0,
+            gust_from: 2.0,
+            gust_elevation: 0.3,
+            gust_start: 0.0,
+            rotor_drag: Vector3::new(0.29, 0.29, 0.57),
+            parasitic_drag: Vector3::new(0.009, 0.009, 0.018),
+            motor_tau_down: 0.04,
+            ..Default::default()
+        };
+        let mut sim = Sim::with_environment(&c, &env).unwrap();
+        let mut me = MeState::new(1e-3);
+        sim.me_update(&mut me, &inputs([1.6; 4]), 0.0, |_| {}).unwrap();
+        assert!(sim.fault_active && me.gust_started);
+        loop {
+            let mut x = SVector::<f64, N_STATES>::zeros();
+            for i in 0..3 {
+                x[i] = r(-5.0, 5.0);
+                x[3 + i] = r(-8.0, 8.0);
+                x[10 + i] = r(-3.0, 3.0);
+                me.noise[i] = r(-0.01, 0.01);
+            }
+            x[2] = r(1.0, 40.0);
+            let q = nalgebra::UnitQuaternion::from_euler_angles(r(-1.0, 1.0), r(-1.2, 1.2), r(-3.2, 3.2));
+            let scale = r(0.97, 1.03); // the solver does not keep the norm
+            for (i, v) in q.coords.iter().enumerate() {
+                x[[7, 8, 9, 6][i]] = scale * v;
+            }
+            let u = Inputs {
+                cmd: Vector4::from_fn(|_, _| r(0.1, 3.9)),
+                loss: Vector4::from_fn(|_, _| r(0.0, 0.5)),
+                offset: Vector4::from_fn(|_, _| r(0.0, 0.2)),
+                wind: Vector3::from_fn(|_, _| r(-3.0, 3.0)),
+            };
+            for i in 0..4 {
+                x[13 + i] = r(0.1, 3.9);
+            }
+            x[17] = r(0.0, 60.0);
+            sim.me_set_states(x.as_slice());
+            let raw = (Vector4::repeat(1.0) - sim.me_loss(&u.loss)).component_mul(&x.fixed_rows::<4>(13)) - u.offset;
+            let far = (0..4).all(|i| (u.cmd[i] - x[13 + i]).abs() > 0.05 && raw[i] > 0.02 && raw[i] < 3.96);
+            if far {
+                if let Dynamics::RigidBody(_, psi_c) = &mut sim.quad.dyn_ {
+                    *psi_c = q.euler_angles().2;
+                }
+                return (sim, me, x, u);
+            }
+        }
+    }
+
+    #[test]
+    fn the_jacobian_matches_central_differences_at_100_random_states_and_inputs() {
+        use rand_chacha::rand_core::SeedableRng;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(33);
+        let (mut worst, mut nonzero) = (0.0f64, 0usize);
+        for case in 0..100 {
+            let (sim, me, x, u) = random_case(&mut rng);
+            let u0 = u.to_vector();
+            let eval = |x: &SVector<f64, N_STATES>, u: &SVector<f64, N_INPUTS>| {
+                let (f, y) = (sim.me_rhs(&me, x, u), sim.me_outputs(&me, x, u));
+                SVector::<f64, { N_STATES + N_OUTPUTS }>::from_fn(
+                    |i, _| if i < N_STATES { f[i] } else { y[i - N_STATES] },
+                )
+            };
+            for j in 0..N_STATES + N_INPUTS {
+                let (mut dx, mut du) = (SVector::<f64, N_STATES>::zeros(), SVector::<f64, N_INPUTS>::zeros());
+                let (x_j, h) = if j < N_STATES {
+                    (x[j], 1e-6 * x[j].abs().max(1.0))
+                } else {
+                    (u0[j - N_STATES], 1e-6 * u0[j - N_STATES].abs().max(1.0))
+                };
+                let _ = x_j;
+                if j < N_STATES {
+                    dx[j] = 1.0
+                } else {
+                    du[j - N_STATES] = 1.0
+                }
+                let (jf, jy) = sim.me_jvp(&me, &u, &dx, &du);
+                let fd = (eval(&(x + dx * h), &(u0 + du * h)) - eval(&(x - dx * h), &(u0 - du * h))) / (2.0 * h);
+                let ad = SVector::<f64, { N_STATES + N_OUTPUTS }>::from_fn(|i, _| {
+                    if i < N_STATES {
+                        jf[i]
+                    } else {
+                        jy[i - N_STATES]
+                    }
+                });
+                let scale = fd.amax().max(1.0);
+                let err = (ad - fd).amax() / scale;
+                worst = worst.max(err);
+                nonzero += ad.iter().filter(|v| **v != 0.0).count();
+                assert!(err < 1e-6, "case {case}, known {j}: AD {ad} vs central differences {fd} (relative {err:e})");
+            }
+        }
+        // Every state and input acts on something: a Jacobian of zeros would pass trivially.
+        assert!(nonzero > 100 * 150, "only {nonzero} non-zero entries; worst relative error {worst:e}");
     }
 
     #[test]
