@@ -34,6 +34,8 @@ pub mod fmt;
 #[deny(unsafe_code)]
 pub mod instance;
 #[deny(unsafe_code)]
+pub mod jacobian;
+#[deny(unsafe_code)]
 pub mod logging;
 #[deny(unsafe_code)]
 pub mod me;

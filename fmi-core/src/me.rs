@@ -43,6 +43,12 @@ pub struct MeInfo {
     pub event_indicators: &'static [u32],
     /// needsCompletedIntegratorStep (FMI 3.0) / not completedIntegratorStepNotNeeded (FMI 2.0).
     pub needs_completed_integrator_step: bool,
+    /// The knowns (value references of states and inputs) each derivative depends on, in the
+    /// order of the states (ModelStructure lists them); None: every known.
+    pub derivative_dependencies: Option<&'static [&'static [u32]]>,
+    /// Outputs whose dependencies in Model Exchange are not all the states, with their knowns
+    /// (states and inputs); the others depend on the states.
+    pub output_dependencies: &'static [(u32, &'static [u32])],
 }
 
 impl MeInfo {
@@ -62,6 +68,15 @@ impl MeInfo {
     }
     pub fn state_vrs(&self) -> &'static [u32] {
         self.states
+    }
+    /// The declared knowns of the derivative `vr`, if it is one and they are declared.
+    pub fn derivative_knowns(&self, vr: u32) -> Option<&'static [u32]> {
+        let k = self.derivatives.iter().position(|&d| d == vr)?;
+        self.derivative_dependencies.map(|d| d[k])
+    }
+    /// The knowns of the output `vr` in Model Exchange: declared, or the states.
+    pub fn output_knowns(&self, vr: u32) -> &'static [u32] {
+        self.output_dependencies.iter().find(|(o, _)| *o == vr).map_or(self.states, |(_, k)| k)
     }
 }
 

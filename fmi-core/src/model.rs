@@ -637,4 +637,26 @@ pub trait Model: Clone + Send + Serialize + for<'de> Deserialize<'de> + 'static 
     fn continuous(&mut self) -> Option<&mut dyn crate::me::Continuous> {
         None
     }
+    /// Whether [`Model::directional_derivative`] is provided (providesDirectionalDerivative(s)
+    /// and providesAdjointDerivatives: crate::jacobian).
+    fn provides_directional_derivatives() -> bool {
+        false
+    }
+    /// The directional derivative `out` = J `seed` at the current time, states and inputs, J
+    /// the partial derivatives of the `unknowns` (value references of Real outputs and, in Model
+    /// Exchange, derivatives) with respect to the `knowns` (Real inputs and, in Model Exchange,
+    /// continuous states), in the `interface` of the instance. The runtime has checked the value
+    /// references, the lengths and that the seed is finite. Must not allocate unless it fails.
+    fn directional_derivative(
+        &mut self,
+        io: &Store,
+        interface: crate::me::Interface,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        let _ = (io, interface, unknowns, knowns, seed, out);
+        Err("not provided".into())
+    }
 }

@@ -447,6 +447,25 @@ pub fn checked_model_exchange<M: Model>() -> Option<&'static crate::me::MeInfo> 
         let v = var(vr).unwrap_or_else(|| panic!("event indicator value reference {vr} is not in the table"));
         assert!(matches!(v.ty, Type::Real { .. }), "event indicator {} must be a Real", v.name);
     }
+    // Declared dependencies: on states and inputs, each once.
+    let knowns = |of: &str, deps: &[u32]| {
+        for (n, &d) in deps.iter().enumerate() {
+            let input = var(d).is_some_and(|v| v.causality == crate::Causality::Input);
+            assert!(input || me.states.contains(&d), "{of}: dependency on {d}, which is neither a state nor an input");
+            assert!(!deps[..n].contains(&d), "{of}: dependency on {d} is listed twice");
+        }
+    };
+    if let Some(dd) = me.derivative_dependencies {
+        assert_eq!(dd.len(), me.states.len(), "one dependency list per derivative");
+        for (k, deps) in dd.iter().enumerate() {
+            knowns(var(me.derivatives[k]).map_or("?", |v| v.name), deps);
+        }
+    }
+    for (o, deps) in me.output_dependencies {
+        let v = var(*o).unwrap_or_else(|| panic!("output value reference {o} is not in the table"));
+        assert!(v.is_output() && v.dependencies.is_none(), "{}: not an output without declared dependencies", v.name);
+        knowns(v.name, deps);
+    }
     Some(me)
 }
 
@@ -530,15 +549,16 @@ pub fn declared_dependencies(
 }
 
 /// An output's dependencies as ModelStructure lists them: with Model Exchange, an output that
-/// declares none depends on the continuous states (the knowns the model computes it from, in
-/// both interfaces), else as declared (declared_dependencies).
+/// declares none depends on the continuous states and the inputs of MeInfo::output_knowns (the
+/// knowns the model computes it from; in Co-Simulation, where an output changes only with a
+/// step, a superset), else as declared (declared_dependencies).
 pub fn me_output_dependencies(
     v: &Variable,
     output: bool,
     me: Option<&crate::MeInfo>,
 ) -> (Option<&'static [u32]>, Option<&'static [DependencyKind]>) {
     match me {
-        Some(m) if output && v.dependencies.is_none() => (Some(m.state_vrs()), None),
+        Some(m) if output && v.dependencies.is_none() => (Some(m.output_knowns(v.vr)), None),
         _ => declared_dependencies(v, output),
     }
 }

@@ -482,6 +482,45 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
 }
 
 // ---------------------------------------------------------------------------------------------
+// Partial derivatives
+
+/// fmi2GetDirectionalDerivative: dvUnknown = J dvKnown (fmi_core::jacobian).
+///
+/// # Safety
+/// See [`with`]; `unknowns` and `dv_unknown` point to `n_unknown` elements, `knowns` and
+/// `dv_known` to `n_known`.
+pub unsafe fn get_directional_derivative<M: Model>(
+    c: sys::fmi2Component,
+    unknowns: *const sys::fmi2ValueReference,
+    n_unknown: usize,
+    knowns: *const sys::fmi2ValueReference,
+    n_known: usize,
+    dv_known: *const sys::fmi2Real,
+    dv_unknown: *mut sys::fmi2Real,
+) -> sys::fmi2Status {
+    // SAFETY: see set_debug_logging; each pointer is checked non-NULL for a non-zero count.
+    unsafe {
+        with::<M>(c, |inst| {
+            let args = || -> Result<_, String> {
+                Ok((
+                    slice(unknowns, n_unknown, "vUnknown_ref")?,
+                    slice(knowns, n_known, "vKnown_ref")?,
+                    slice(dv_known, n_known, "dvKnown")?,
+                    slice_mut(dv_unknown, n_unknown, "dvUnknown")?,
+                ))
+            };
+            match args() {
+                Ok((u, k, dv, out)) => status(inst.get_directional_derivative(u, k, dv, out)),
+                Err(e) => {
+                    let name = "fmi2GetDirectionalDerivative";
+                    status(inst.core.guarded(Func::GetDirectionalDerivative, name, |_| Err(e)))
+                }
+            }
+        })
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
 // Co-simulation
 
 fmi_core::forwards! {
@@ -490,8 +529,6 @@ fmi_core::forwards! {
     fn do_step(tc: sys::fmi2Real, h: sys::fmi2Real, no_prior: sys::fmi2Boolean) = do_step(tc, h, no_prior != 0);
     /// fmi2CancelStep.
     fn cancel_step() = cancel_step();
-    /// fmi2GetDirectionalDerivative (its arguments are not read).
-    fn get_directional_derivative() = get_directional_derivative();
     /// fmi2SetRealInputDerivatives (its arguments are not read).
     fn set_real_input_derivatives() = set_real_input_derivatives();
     /// fmi2GetRealOutputDerivatives (its arguments are not read).
@@ -889,14 +926,14 @@ macro_rules! export_fmu {
                     = i::deserialize_fmu_state::<$m>(c, b, size, s);
                 fn fmi2GetDirectionalDerivative(
                     c: fmi2Component,
-                    _u: *const fmi2ValueReference,
-                    _nu: usize,
-                    _z: *const fmi2ValueReference,
-                    _nz: usize,
-                    _dv: *const fmi2Real,
-                    _dz: *mut fmi2Real,
+                    u: *const fmi2ValueReference,
+                    nu: usize,
+                    z: *const fmi2ValueReference,
+                    nz: usize,
+                    dv: *const fmi2Real,
+                    dz: *mut fmi2Real,
                 ) -> fmi2Status
-                    = i::get_directional_derivative::<$m>(c);
+                    = i::get_directional_derivative::<$m>(c, u, nu, z, nz, dv, dz);
                 fn fmi2SetRealInputDerivatives(
                     c: fmi2Component,
                     _vr: *const fmi2ValueReference,

@@ -372,9 +372,15 @@ impl<M: Model> Instance<M> {
     // -----------------------------------------------------------------------------------------
     // Optional capabilities this runtime declares false
 
-    pub fn get_directional_derivative(&mut self) -> Result<(), Error> {
-        self.core.guarded(Func::GetDirectionalDerivative, "fmi2GetDirectionalDerivative", |_| {
-            Err("not supported (providesDirectionalDerivative = false)".into())
+    pub fn get_directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
+    ) -> Result<(), Error> {
+        self.core.guarded(Func::GetDirectionalDerivative, "fmi2GetDirectionalDerivative", |c| {
+            c.directional_derivative(unknowns, knowns, dv_known, dv_unknown)
         })
     }
     pub fn set_real_input_derivatives(&mut self) -> Result<(), Error> {

@@ -33,18 +33,21 @@ pub fn model_description<M: Model>() -> String {
     let vars = M::variables();
     let guid = crate::guid_of::<M>();
     let me = checked_model_exchange::<M>();
+    let partials = if M::provides_directional_derivatives() { "true" } else { "false" };
+    let co_simulation =
+        CO_SIMULATION.map(|(k, v)| (k, if k == "providesDirectionalDerivative" { partials } else { v }));
     let header = Header {
         fmi_version: "2.0",
         identity: ("guid", &guid),
         generation_tool: "quadftc fmi2-cs",
-        co_simulation: &CO_SIMULATION,
-        model_exchange: me.map(model_exchange_header),
+        co_simulation: &co_simulation,
+        model_exchange: me.map(|m| model_exchange_header(m, partials)),
     };
     model_description_skeleton::<M>(&header, vars, |w| scalar_variables(w, vars, me), |w| model_structure(w, vars, me))
 }
 
 /// The ModelExchange capability flags and the root's numberOfEventIndicators.
-fn model_exchange_header(me: &MeInfo) -> ModelExchangeHeader<'static> {
+fn model_exchange_header(me: &MeInfo, partials: &str) -> ModelExchangeHeader<'static> {
     let f = |k: &'static str, v: &str| (k, v.to_string());
     ModelExchangeHeader {
         flags: vec![
@@ -54,7 +57,7 @@ fn model_exchange_header(me: &MeInfo) -> ModelExchangeHeader<'static> {
             f("canNotUseMemoryManagementFunctions", "true"),
             f("canGetAndSetFMUstate", "true"),
             f("canSerializeFMUstate", "true"),
-            f("providesDirectionalDerivative", "false"),
+            f("providesDirectionalDerivative", partials),
         ],
         root: vec![("numberOfEventIndicators", me.n_event_indicators().to_string())],
     }
@@ -116,9 +119,16 @@ fn model_structure(w: &mut XmlWriter, vars: &[Variable], me: Option<&MeInfo>) {
         for (i, v) in members {
             let mut u = BytesStart::new("Unknown");
             u.push_attribute(("index", (i + 1).to_string().as_str()));
-            // Derivatives and the states among the initial unknowns: no declared dependencies
-            // (they may depend on every known).
-            if kind == 1 || (kind == 2 && !v.is_initial_unknown()) {
+            // A derivative's declared dependencies (none listed: every known).
+            if kind == 1 {
+                if let Some(deps) = me.and_then(|m| m.derivative_knowns(v.vr)) {
+                    u.push_attribute(("dependencies", dependency_text(deps, None, index).0.as_str()));
+                }
+                ev(w, Event::Empty(u));
+                continue;
+            }
+            // The states among the initial unknowns: none listed.
+            if kind == 2 && !v.is_initial_unknown() {
                 ev(w, Event::Empty(u));
                 continue;
             }

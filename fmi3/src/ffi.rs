@@ -699,6 +699,45 @@ real_vector!(
     |inst, x| inst.get_nominals_of_continuous_states(x)
 );
 
+/// fmi3GetDirectionalDerivative (`adjoint` false) and fmi3GetAdjointDerivative (true).
+///
+/// # Safety
+/// See [`with`]; each array points to as many elements as its count says.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn partial_derivatives<M: Model>(
+    c: sys::fmi3Instance,
+    adjoint: bool,
+    unknowns: *const sys::fmi3ValueReference,
+    n_unknowns: usize,
+    knowns: *const sys::fmi3ValueReference,
+    n_knowns: usize,
+    seed: *const sys::fmi3Float64,
+    n_seed: usize,
+    sensitivity: *mut sys::fmi3Float64,
+    n_sensitivity: usize,
+) -> sys::fmi3Status {
+    // SAFETY: see the note above; each pointer is checked non-NULL for a non-zero count.
+    unsafe {
+        with::<M>(c, |inst| {
+            let args = || -> Result<_, String> {
+                Ok((
+                    slice(unknowns, n_unknowns, "unknowns")?,
+                    slice(knowns, n_knowns, "knowns")?,
+                    slice(seed, n_seed, "seed")?,
+                    slice_mut(sensitivity, n_sensitivity, "sensitivity")?,
+                ))
+            };
+            match args() {
+                Ok((u, k, s, out)) => status(inst.partial_derivatives(adjoint, u, k, s, out)),
+                Err(e) => {
+                    let name = if adjoint { "fmi3GetAdjointDerivative" } else { "fmi3GetDirectionalDerivative" };
+                    status(inst.refuse(Func::GetDirectionalDerivative, name, e))
+                }
+            }
+        })
+    }
+}
+
 /// fmi3GetNumberOfContinuousStates (`states`) or fmi3GetNumberOfEventIndicators.
 ///
 /// # Safety

@@ -614,6 +614,25 @@ impl<M: Model> Instance<M> {
     pub fn get_nominals_of_continuous_states(&mut self, x: &mut [f64]) -> Result<(), Error> {
         self.core.guarded(me_func::<M>(Func::GetContinuous), "fmi3GetNominalsOfContinuousStates", |c| c.get_nominals(x))
     }
+    /// fmi3GetDirectionalDerivative (`adjoint` false: sensitivity = J seed) or
+    /// fmi3GetAdjointDerivative (true: sensitivity = J^T seed), fmi_core::jacobian.
+    pub fn partial_derivatives(
+        &mut self,
+        adjoint: bool,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> Result<(), Error> {
+        let name = if adjoint { "fmi3GetAdjointDerivative" } else { "fmi3GetDirectionalDerivative" };
+        self.core.guarded(Func::GetDirectionalDerivative, name, |c| {
+            if adjoint {
+                c.adjoint_derivative(unknowns, knowns, seed, sensitivity)
+            } else {
+                c.directional_derivative(unknowns, knowns, seed, sensitivity)
+            }
+        })
+    }
     /// fmi3GetNumberOfContinuousStates (`states`) or fmi3GetNumberOfEventIndicators.
     pub fn get_number_of(&mut self, states: bool) -> Result<usize, Error> {
         let name = if states { "fmi3GetNumberOfContinuousStates" } else { "fmi3GetNumberOfEventIndicators" };

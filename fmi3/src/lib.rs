@@ -345,14 +345,33 @@ macro_rules! export_fmu3 {
                         "providesPerElementDependencies = false (the dependencies are in modelDescription.xml)",
                         (vr: fmi3ValueReference, a: *mut usize, b: *mut fmi3ValueReference, d: *mut usize,
                  e: *mut fmi3DependencyKind, n: usize));
-    $crate::__fmi3_unsupported!($m, fmi3GetDirectionalDerivative, GetDirectionalDerivative,
-                "providesDirectionalDerivatives = false",
-                (u: *const fmi3ValueReference, nu: usize, k: *const fmi3ValueReference, nk: usize,
-                 s: *const fmi3Float64, ns: usize, v: *mut fmi3Float64, nv: usize));
-    $crate::__fmi3_unsupported!($m, fmi3GetAdjointDerivative, GetDirectionalDerivative,
-                "providesAdjointDerivatives = false",
-                (u: *const fmi3ValueReference, nu: usize, k: *const fmi3ValueReference, nk: usize,
-                 s: *const fmi3Float64, ns: usize, v: *mut fmi3Float64, nv: usize));
+            // Partial derivatives (the model's, or an error: providesDirectionalDerivatives).
+            $crate::__core::entry_points! {
+                fn fmi3GetDirectionalDerivative(
+                    c: fmi3Instance,
+                    u: *const fmi3ValueReference,
+                    nu: usize,
+                    k: *const fmi3ValueReference,
+                    nk: usize,
+                    s: *const fmi3Float64,
+                    ns: usize,
+                    v: *mut fmi3Float64,
+                    nv: usize,
+                ) -> fmi3Status
+                    = i::partial_derivatives::<$m>(c, false, u, nu, k, nk, s, ns, v, nv);
+                fn fmi3GetAdjointDerivative(
+                    c: fmi3Instance,
+                    u: *const fmi3ValueReference,
+                    nu: usize,
+                    k: *const fmi3ValueReference,
+                    nk: usize,
+                    s: *const fmi3Float64,
+                    ns: usize,
+                    v: *mut fmi3Float64,
+                    nv: usize,
+                ) -> fmi3Status
+                    = i::partial_derivatives::<$m>(c, true, u, nu, k, nk, s, ns, v, nv);
+            }
     $crate::__fmi3_unsupported!($m, fmi3GetOutputDerivatives, GetOutputDerivatives,
                 "maxOutputDerivativeOrder = 0",
                 (vr: *const fmi3ValueReference, n: usize, o: *const fmi3Int32, v: *mut fmi3Float64, nv: usize));

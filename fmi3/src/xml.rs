@@ -44,18 +44,22 @@ pub fn model_description<M: Model>() -> String {
     let vars = variables_with_time::<M>();
     let token = instantiation_token::<M>();
     let me = checked_model_exchange::<M>();
+    // Both directional and adjoint derivatives come from the model's directional derivative.
+    let partials = if M::provides_directional_derivatives() { "true" } else { "false" };
+    let provided = |k: &str| matches!(k, "providesDirectionalDerivatives" | "providesAdjointDerivatives");
+    let co_simulation = CO_SIMULATION.map(|(k, v)| (k, if provided(k) { partials } else { v }));
     let header = Header {
         fmi_version: "3.0",
         identity: ("instantiationToken", &token),
         generation_tool: "quadftc fmi3-cs",
-        co_simulation: &CO_SIMULATION,
-        model_exchange: me.map(model_exchange_header),
+        co_simulation: &co_simulation,
+        model_exchange: me.map(|m| model_exchange_header(m, partials)),
     };
     model_description_skeleton::<M>(&header, &vars, |w| typed_variables(w, &vars, me), |w| model_structure::<M>(w, me))
 }
 
 /// The ModelExchange capability flags (FMI 3.0 counts the event indicators from ModelStructure).
-fn model_exchange_header(me: &MeInfo) -> ModelExchangeHeader<'static> {
+fn model_exchange_header(me: &MeInfo, partials: &str) -> ModelExchangeHeader<'static> {
     let f = |k: &'static str, v: &str| (k, v.to_string());
     ModelExchangeHeader {
         flags: vec![
@@ -63,8 +67,8 @@ fn model_exchange_header(me: &MeInfo) -> ModelExchangeHeader<'static> {
             f("canBeInstantiatedOnlyOncePerProcess", "false"),
             f("canGetAndSetFMUState", "true"),
             f("canSerializeFMUState", "true"),
-            f("providesDirectionalDerivatives", "false"),
-            f("providesAdjointDerivatives", "false"),
+            f("providesDirectionalDerivatives", partials),
+            f("providesAdjointDerivatives", partials),
             f("providesPerElementDependencies", "false"),
             f("needsCompletedIntegratorStep", if me.needs_completed_integrator_step { "true" } else { "false" }),
             f("providesEvaluateDiscreteStates", "false"),
@@ -114,7 +118,16 @@ fn model_structure<M: Model>(w: &mut XmlWriter, me: Option<&MeInfo>) {
         }) {
             let mut u = BytesStart::new(element);
             u.push_attribute(("valueReference", v.vr.to_string().as_str()));
-            if kind == 1 || kind == 3 || (kind == 2 && !v.is_initial_unknown()) {
+            // A derivative's declared dependencies (none listed: every known).
+            if kind == 1 {
+                if let Some(deps) = me.and_then(|m| m.derivative_knowns(v.vr)) {
+                    u.push_attribute(("dependencies", dependency_text(deps, None, |vr| vr as usize).0.as_str()));
+                }
+                ev(w, Event::Empty(u));
+                continue;
+            }
+            // Event indicators and the states among the initial unknowns: none listed.
+            if kind == 3 || (kind == 2 && !v.is_initial_unknown()) {
                 ev(w, Event::Empty(u));
                 continue;
             }

@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="quadplant" guid="{d967aaec-1b4a-51aa-a22c-d8ad93000049}" description="Quadcopter plant: the paper&apos;s model (Nguyen &amp; Hong 2019, eq. 1) or a rigid-body model, rotor limits, injectable faults, sensor noise, ground contact" author="quadftc developers" version="0.1.0" generationTool="quadftc fmi2-cs" variableNamingConvention="flat" numberOfEventIndicators="2">
-  <ModelExchange modelIdentifier="quadplant" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
-  <CoSimulation modelIdentifier="quadplant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <ModelExchange modelIdentifier="quadplant" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
+  <CoSimulation modelIdentifier="quadplant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="1">
       <BaseUnit/>
@@ -619,52 +619,52 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="16" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
-      <Unknown index="17" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
-      <Unknown index="18" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
-      <Unknown index="19" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
-      <Unknown index="20" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
-      <Unknown index="21" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
-      <Unknown index="22" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
-      <Unknown index="23" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
-      <Unknown index="24" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
-      <Unknown index="25" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
-      <Unknown index="26" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
-      <Unknown index="27" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
-      <Unknown index="28" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
-      <Unknown index="29" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
-      <Unknown index="30" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
-      <Unknown index="31" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
-      <Unknown index="32" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
-      <Unknown index="33" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
-      <Unknown index="34" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="16" dependencies="81"/>
+      <Unknown index="17" dependencies="82"/>
+      <Unknown index="18" dependencies="83"/>
+      <Unknown index="19" dependencies="84"/>
+      <Unknown index="20" dependencies="85"/>
+      <Unknown index="21" dependencies="86"/>
+      <Unknown index="22" dependencies="87 88 89 90"/>
+      <Unknown index="23" dependencies="87 88 89 90"/>
+      <Unknown index="24" dependencies="87 88 89 90"/>
+      <Unknown index="25" dependencies="87 88 89 90 91 92 93"/>
+      <Unknown index="26" dependencies="87 88 89 90 92 93"/>
+      <Unknown index="27" dependencies="87 88 89 90 92 93"/>
+      <Unknown index="28" dependencies="91"/>
+      <Unknown index="29" dependencies="92"/>
+      <Unknown index="30" dependencies="93"/>
+      <Unknown index="31" dependencies="1 5 9 94"/>
+      <Unknown index="32" dependencies="2 6 10 95"/>
+      <Unknown index="33" dependencies="3 7 11 96"/>
+      <Unknown index="34" dependencies="4 8 12 97"/>
       <Unknown index="35" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
-      <Unknown index="36" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="36" dependencies=""/>
       <Unknown index="37" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
-      <Unknown index="38" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
-      <Unknown index="39" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
-      <Unknown index="40" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
-      <Unknown index="41" dependencies="81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98"/>
+      <Unknown index="38" dependencies="13 83 98"/>
+      <Unknown index="39" dependencies="14 83 98"/>
+      <Unknown index="40" dependencies="15 98"/>
+      <Unknown index="41" dependencies="13 14 15 83 84 85 86 98"/>
     </Outputs>
     <Derivatives>
-      <Unknown index="99"/>
-      <Unknown index="100"/>
-      <Unknown index="101"/>
-      <Unknown index="102"/>
-      <Unknown index="103"/>
-      <Unknown index="104"/>
-      <Unknown index="105"/>
-      <Unknown index="106"/>
-      <Unknown index="107"/>
-      <Unknown index="108"/>
-      <Unknown index="109"/>
-      <Unknown index="110"/>
-      <Unknown index="111"/>
-      <Unknown index="112"/>
-      <Unknown index="113"/>
-      <Unknown index="114"/>
-      <Unknown index="115"/>
-      <Unknown index="116"/>
+      <Unknown index="99" dependencies="84"/>
+      <Unknown index="100" dependencies="85"/>
+      <Unknown index="101" dependencies="86"/>
+      <Unknown index="102" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 83 84 85 86 87 88 89 90 94 95 96 97 98"/>
+      <Unknown index="103" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 83 84 85 86 87 88 89 90 94 95 96 97 98"/>
+      <Unknown index="104" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 83 84 85 86 87 88 89 90 94 95 96 97 98"/>
+      <Unknown index="105" dependencies="87 88 89 90 91 92 93"/>
+      <Unknown index="106" dependencies="87 88 89 90 91 92 93"/>
+      <Unknown index="107" dependencies="87 88 89 90 91 92 93"/>
+      <Unknown index="108" dependencies="87 88 89 90 91 92 93"/>
+      <Unknown index="109" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 91 92 93 94 95 96 97"/>
+      <Unknown index="110" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 91 92 93 94 95 96 97"/>
+      <Unknown index="111" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 91 92 93 94 95 96 97"/>
+      <Unknown index="112" dependencies="1 94"/>
+      <Unknown index="113" dependencies="2 95"/>
+      <Unknown index="114" dependencies="3 96"/>
+      <Unknown index="115" dependencies="4 97"/>
+      <Unknown index="116" dependencies="83 84 85 86"/>
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="16" dependencies="50 58 60"/>

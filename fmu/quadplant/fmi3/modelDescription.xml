@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="3.0" modelName="quadplant" instantiationToken="{d967aaec-1b4a-51aa-a22c-d8ad93000049}" description="Quadcopter plant: the paper&apos;s model (Nguyen &amp; Hong 2019, eq. 1) or a rigid-body model, rotor limits, injectable faults, sensor noise, ground contact" author="quadftc developers" version="0.1.0" generationTool="quadftc fmi3-cs" variableNamingConvention="flat">
-  <ModelExchange modelIdentifier="quadplant" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" needsCompletedIntegratorStep="true" providesEvaluateDiscreteStates="false"/>
-  <CoSimulation modelIdentifier="quadplant" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
+  <ModelExchange modelIdentifier="quadplant" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" needsCompletedIntegratorStep="true" providesEvaluateDiscreteStates="false"/>
+  <CoSimulation modelIdentifier="quadplant" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="1">
       <BaseUnit/>
@@ -215,50 +215,50 @@
     <Float64 name="time" valueReference="134" description="Simulation time (the independent variable)" causality="independent" variability="continuous" unit="s"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="15" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <Output valueReference="16" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <Output valueReference="17" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <Output valueReference="18" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <Output valueReference="19" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <Output valueReference="20" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <Output valueReference="21" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <Output valueReference="22" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <Output valueReference="23" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <Output valueReference="24" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <Output valueReference="25" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <Output valueReference="26" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <Output valueReference="27" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <Output valueReference="28" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <Output valueReference="29" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <Output valueReference="30" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <Output valueReference="31" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <Output valueReference="32" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <Output valueReference="33" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="15" dependencies="80"/>
+    <Output valueReference="16" dependencies="81"/>
+    <Output valueReference="17" dependencies="82"/>
+    <Output valueReference="18" dependencies="83"/>
+    <Output valueReference="19" dependencies="84"/>
+    <Output valueReference="20" dependencies="85"/>
+    <Output valueReference="21" dependencies="86 87 88 89"/>
+    <Output valueReference="22" dependencies="86 87 88 89"/>
+    <Output valueReference="23" dependencies="86 87 88 89"/>
+    <Output valueReference="24" dependencies="86 87 88 89 90 91 92"/>
+    <Output valueReference="25" dependencies="86 87 88 89 91 92"/>
+    <Output valueReference="26" dependencies="86 87 88 89 91 92"/>
+    <Output valueReference="27" dependencies="90"/>
+    <Output valueReference="28" dependencies="91"/>
+    <Output valueReference="29" dependencies="92"/>
+    <Output valueReference="30" dependencies="0 4 8 93"/>
+    <Output valueReference="31" dependencies="1 5 9 94"/>
+    <Output valueReference="32" dependencies="2 6 10 95"/>
+    <Output valueReference="33" dependencies="3 7 11 96"/>
     <Output valueReference="34" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <Output valueReference="35" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
+    <Output valueReference="35" dependencies=""/>
     <Output valueReference="36" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <Output valueReference="37" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <Output valueReference="38" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <Output valueReference="39" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <Output valueReference="40" dependencies="80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97"/>
-    <ContinuousStateDerivative valueReference="98"/>
-    <ContinuousStateDerivative valueReference="99"/>
-    <ContinuousStateDerivative valueReference="100"/>
-    <ContinuousStateDerivative valueReference="101"/>
-    <ContinuousStateDerivative valueReference="102"/>
-    <ContinuousStateDerivative valueReference="103"/>
-    <ContinuousStateDerivative valueReference="104"/>
-    <ContinuousStateDerivative valueReference="105"/>
-    <ContinuousStateDerivative valueReference="106"/>
-    <ContinuousStateDerivative valueReference="107"/>
-    <ContinuousStateDerivative valueReference="108"/>
-    <ContinuousStateDerivative valueReference="109"/>
-    <ContinuousStateDerivative valueReference="110"/>
-    <ContinuousStateDerivative valueReference="111"/>
-    <ContinuousStateDerivative valueReference="112"/>
-    <ContinuousStateDerivative valueReference="113"/>
-    <ContinuousStateDerivative valueReference="114"/>
-    <ContinuousStateDerivative valueReference="115"/>
+    <Output valueReference="37" dependencies="12 82 97"/>
+    <Output valueReference="38" dependencies="13 82 97"/>
+    <Output valueReference="39" dependencies="14 97"/>
+    <Output valueReference="40" dependencies="12 13 14 82 83 84 85 97"/>
+    <ContinuousStateDerivative valueReference="98" dependencies="83"/>
+    <ContinuousStateDerivative valueReference="99" dependencies="84"/>
+    <ContinuousStateDerivative valueReference="100" dependencies="85"/>
+    <ContinuousStateDerivative valueReference="101" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 82 83 84 85 86 87 88 89 93 94 95 96 97"/>
+    <ContinuousStateDerivative valueReference="102" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 82 83 84 85 86 87 88 89 93 94 95 96 97"/>
+    <ContinuousStateDerivative valueReference="103" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 82 83 84 85 86 87 88 89 93 94 95 96 97"/>
+    <ContinuousStateDerivative valueReference="104" dependencies="86 87 88 89 90 91 92"/>
+    <ContinuousStateDerivative valueReference="105" dependencies="86 87 88 89 90 91 92"/>
+    <ContinuousStateDerivative valueReference="106" dependencies="86 87 88 89 90 91 92"/>
+    <ContinuousStateDerivative valueReference="107" dependencies="86 87 88 89 90 91 92"/>
+    <ContinuousStateDerivative valueReference="108" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 90 91 92 93 94 95 96"/>
+    <ContinuousStateDerivative valueReference="109" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 90 91 92 93 94 95 96"/>
+    <ContinuousStateDerivative valueReference="110" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 90 91 92 93 94 95 96"/>
+    <ContinuousStateDerivative valueReference="111" dependencies="0 93"/>
+    <ContinuousStateDerivative valueReference="112" dependencies="1 94"/>
+    <ContinuousStateDerivative valueReference="113" dependencies="2 95"/>
+    <ContinuousStateDerivative valueReference="114" dependencies="3 96"/>
+    <ContinuousStateDerivative valueReference="115" dependencies="82 83 84 85"/>
     <InitialUnknown valueReference="15" dependencies="49 57 59"/>
     <InitialUnknown valueReference="16" dependencies="50 57 59"/>
     <InitialUnknown valueReference="17" dependencies="51 53 57 59"/>

@@ -6,7 +6,7 @@ use fmi_core::fmt::{Num, Time};
 use fmi_core::{
     Category, Enumeration, Item, Log, Model, ModelError, ModelInfo, Start, Store, Terminal, Type, Variable,
 };
-use fmi_core::{Continuous, EventUpdate, MeInfo};
+use fmi_core::{Continuous, EventUpdate, Interface, MeInfo};
 use nalgebra::{Vector3, Vector4};
 use quad_fmu_common::{read_vehicle, variable_table, with_vehicle};
 use quad_plant::sim::me::{self, Inputs, MeState};
@@ -14,6 +14,7 @@ use quad_plant::sim::{Environment, Measurement, Sim, SimConfig, SimEvent};
 use quad_plant::ModelKind;
 use serde::{Deserialize, Serialize};
 
+mod jacobian;
 #[cfg(test)]
 mod tests;
 
@@ -516,6 +517,8 @@ static ME_INFO: MeInfo = MeInfo {
     derivatives: &DERIVATIVES,
     event_indicators: &INDICATORS,
     needs_completed_integrator_step: true,
+    derivative_dependencies: Some(&jacobian::DERIVATIVE_KNOWNS),
+    output_dependencies: &jacobian::OUTPUT_KNOWNS,
 };
 
 fn inputs(io: &Store) -> Inputs {
@@ -708,6 +711,22 @@ impl Model for Plant {
 
     fn continuous(&mut self) -> Option<&mut dyn Continuous> {
         Some(self)
+    }
+
+    fn provides_directional_derivatives() -> bool {
+        true
+    }
+
+    fn directional_derivative(
+        &mut self,
+        io: &Store,
+        interface: Interface,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        self.partials(io, interface, unknowns, knowns, seed, out)
     }
 }
 

@@ -3,7 +3,8 @@
 //! SetContinuousStates, GetDerivatives, GetEventIndicators, CompletedIntegratorStep, the
 //! setters and getters), with an event update at every millisecond (the time events of the
 //! noise samples, the scheduled fault logged from inside it with every category on, the motor
-//! lag, a gust and a wind input set before every step).
+//! lag, a gust and a wind input set before every step), and the directional derivative of every
+//! derivative and those outputs along a state and an input at every step.
 
 use quad_testkit::{allocations, Counting};
 use std::ffi::CString;
@@ -21,6 +22,27 @@ fn vr(name: &str) -> u32 {
 
 const OK: sys::fmi2Status = sys::fmi2Status_fmi2OK;
 const NX: usize = 18;
+/// The derivatives, in the order of the states.
+const DERS: [&str; NX] = [
+    "der(state_x)",
+    "der(state_y)",
+    "der(state_z)",
+    "der(state_vx)",
+    "der(state_vy)",
+    "der(state_vz)",
+    "der(state_qw)",
+    "der(state_qx)",
+    "der(state_qy)",
+    "der(state_qz)",
+    "der(state_p)",
+    "der(state_q)",
+    "der(state_r)",
+    "der(state_F_lag_1)",
+    "der(state_F_lag_2)",
+    "der(state_F_lag_3)",
+    "der(state_F_lag_4)",
+    "der(state_gust_s)",
+];
 
 fn event_update(c: sys::fmi2Component) -> sys::fmi2EventInfo {
     let mut info = sys::fmi2EventInfo {
@@ -81,6 +103,9 @@ fn no_allocation_in_the_model_exchange_calls() {
     let (f, mut o) = ([1.594; 4], [0.0; 8]);
     let (mut x, mut dx, mut z) = ([0.0; NX], [0.0; NX], [0.0; 2]);
     let (mut enter, mut term) = (0, 0);
+    // The Jacobian along vz and F_cmd_2: every derivative, then the outputs.
+    let unknowns: [u32; NX + 8] = std::array::from_fn(|k| if k < NX { vr(DERS[k]) } else { outs[k - NX] });
+    let (knowns, seed, mut jv) = ([vr("state_vz"), cmds[1]], [1.0, 0.5], [0.0; NX + 8]);
     let h = 1e-4;
     let mut t = 0.0;
     let mut events = 0;
@@ -101,6 +126,10 @@ fn no_allocation_in_the_model_exchange_calls() {
             assert_eq!(api::get_event_indicators::<Plant>(c, z.as_mut_ptr(), 2), OK);
             assert_eq!(api::completed_integrator_step::<Plant>(c, 1, &mut enter, &mut term), OK);
             assert_eq!(api::get_real::<Plant>(c, outs.as_ptr(), 8, o.as_mut_ptr()), OK);
+            let (u, n) = (unknowns.as_ptr(), unknowns.len());
+            let status =
+                api::get_directional_derivative::<Plant>(c, u, n, knowns.as_ptr(), 2, seed.as_ptr(), jv.as_mut_ptr());
+            assert_eq!(status, OK);
             if next.nextEventTimeDefined != 0 && t >= next.nextEventTime - 1e-12 {
                 assert_eq!(api::enter_event_mode::<Plant>(c), OK);
                 next = event_update(c);
@@ -113,6 +142,7 @@ fn no_allocation_in_the_model_exchange_calls() {
     assert!((t - 1.0).abs() < 1e-9);
     assert!(events >= 999, "{events} events (the noise samples every millisecond)");
     assert!((o[2] - 1.0).abs() < 0.2, "hovering near z = 1: {}", o[2]);
+    assert!(jv[5] != 0.0 && jv[NX + 7] != 0.0, "d vz' and d airspeed along the seed: {jv:?}");
     assert_eq!(n, 0, "{n} heap allocations in 10,000 Model Exchange steps");
     unsafe { api::free_instance::<Plant>(c) };
 }
