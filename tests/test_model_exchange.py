@@ -10,7 +10,10 @@
   between the 1 ms communication points (an event at every point, where the inputs jump) flies
   Scenario 1 in the physical setting within 1e-4 m of the Co-Simulation plant's RK4;
 - the reference simulator fmusim (on PATH or named by QUADFTC_FMUSIM; skipped where absent)
-  integrates the FMI 2.0 ME plant with CVode and Euler.
+  integrates the ME plants with CVode and Euler (the hover holds z within 1 mm for 5 s), and the
+  plant answers every call fmusim makes with OK. fmusim 0.8.0 refuses every FMI 3.0 Model
+  Exchange FMU right after fmi3InstantiateModelExchange returned an instance (docs/model_exchange.md,
+  "fmusim and FMI 3.0"): that run is an expected failure, recognised by exactly that signature.
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ import csv
 import ctypes
 import math
 import os
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -229,27 +233,42 @@ def _fmusim() -> str | None:
     return os.environ.get("QUADFTC_FMUSIM") or shutil.which("fmusim")
 
 
-# FMI 2.0 only: fmusim 0.8.0 stops right after fmi3InstantiateModelExchange with "FMI call
-# failed" and no further call into the FMU (docs/model_exchange.md, open question).
-@pytest.mark.parametrize("version", [2])
+def _fmusim_refused_the_instance(log: str, stderr: str) -> bool:
+    """fmusim 0.8.0's failure on any FMI 3.0 Model Exchange FMU: one call logged,
+    fmi3InstantiateModelExchange returning a non-NULL instance, then "FMI call failed" without
+    another call into the FMU (the same with a one-state FMU that does nothing else)."""
+    calls = [line for line in log.splitlines() if line.startswith("[FMI] ")]
+    instance = r"\[FMI\] fmi3InstantiateModelExchange\(.*\) -> 0x0*[1-9a-f][0-9a-f]*$"
+    return len(calls) == 1 and re.match(instance, calls[0]) is not None and stderr.strip() == "error: FMI call failed"
+
+
+@pytest.mark.parametrize("version", [2, 3])
 @pytest.mark.parametrize("solver", ["cvode", "euler"])
 def test_fmusim_integrates_the_me_plant(version, solver, tmp_path):
     exe = _fmusim()
     if exe is None:
         pytest.skip("fmusim is not on PATH (set QUADFTC_FMUSIM to use one)")
-    out = tmp_path / "out.csv"
+    out, log = tmp_path / "out.csv", tmp_path / "calls.log"
     starts = ["z0=1"] + [f"{c}={HOVER!r}" for c in CMDS]
     args = [exe, "simulate", "--interface-type", "me", "--solver", solver, "--stop-time", "5",
-            "--output-interval", "0.01", "--output-file", str(out)]
+            "--output-interval", "0.01", "--output-file", str(out), "--log-fmi-calls", "--log-file", str(log)]
     for s in starts:
         args += ["--start-value", s]
     r = subprocess.run(args + [str(plant_path(version))], capture_output=True, text=True, timeout=300)
-    assert r.returncode == 0, r.stdout + r.stderr
+    calls = log.read_text() if log.exists() else ""
+    if r.returncode != 0 and version == 3 and _fmusim_refused_the_instance(calls, r.stderr):
+        version_line = subprocess.run([exe, "--version"], capture_output=True, text=True).stdout.strip()
+        pytest.xfail(f"{version_line} refuses the instance fmi3InstantiateModelExchange returned "
+                     "(docs/model_exchange.md, fmusim and FMI 3.0)")
+    assert r.returncode == 0, r.stdout + r.stderr + calls[-2000:]
     with open(out) as fh:
         rows = list(csv.DictReader(fh))
     z = np.array([float(row["z"]) for row in rows])
     t = np.array([float(row["time"]) for row in rows])
     assert t[-1] == pytest.approx(5.0) and np.abs(z - 1.0).max() < 1e-3
+    # Every call the plant answered: OK (the instance's address aside, and fmi*FreeInstance, void).
+    statuses = re.findall(r"-> (fmi[23][A-Za-z]+)$", calls, re.M)
+    assert len(statuses) > 1000 and set(statuses) == {f"fmi{version}OK"}, set(statuses)
 
 
 class LoggedMePlant(MePlant):
