@@ -339,7 +339,8 @@ fn main() -> ExitCode {
         Some("bench") => fmu(&[])
             .and_then(|_| {
                 run(cargo()
-                    .args(["bench", "-p", "quadftc", "-p", "quadsim", "--bench", "tick", "--bench", "step", "--"])
+                    .args(["bench", "-p", "quadftc", "-p", "quadsim", "-p", "quadplant"])
+                    .args(["--bench", "tick", "--bench", "step", "--bench", "model_exchange", "--"])
                     .args(&args[1..]))
             })
             .and_then(|_| {

@@ -1,7 +1,9 @@
 //! The plant's Model Exchange calls as a solver makes them, through the safe fmi2 API the C
 //! symbols call: GetDerivatives alone, one right-hand-side evaluation (SetTime,
-//! SetContinuousStates, GetDerivatives), GetEventIndicators, and an event update; beside them
-//! the Co-Simulation step (fmi2DoStep of 1 ms, four RK4 stages each). Run with
+//! SetContinuousStates, GetDerivatives), GetEventIndicators, an event update, and the
+//! directional derivative (one column of the Jacobian: every derivative and continuous output
+//! along one state; the whole Jacobian, 33 columns); beside them the Co-Simulation step
+//! (fmi2DoStep of 1 ms, four RK4 stages each). Run with `cargo xtask bench`, or alone with
 //! `cargo bench -p quadplant --bench model_exchange`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -66,6 +68,31 @@ fn bench(cr: &mut Criterion) {
             let u = p.new_discrete_states().unwrap();
             p.enter_continuous_time_mode().unwrap();
             black_box(u.states_changed)
+        })
+    });
+    // The unknowns: the derivatives (named der(..)) and the continuous outputs.
+    let outputs = ["x", "y", "z", "x_dot", "y_dot", "z_dot", "phi", "theta", "psi", "phi_dot", "theta_dot", "psi_dot"];
+    let unknowns: Vec<u32> = Plant::variables()
+        .iter()
+        .filter(|v| v.name.starts_with("der(") || outputs.contains(&v.name) || ["p", "q", "r"].contains(&v.name))
+        .map(|v| v.vr)
+        .collect();
+    let knowns: Vec<u32> =
+        Plant::variables().iter().filter(|v| v.name.starts_with("state_") || v.vr < 15).map(|v| v.vr).collect();
+    assert_eq!((unknowns.len(), knowns.len()), (33, 33));
+    let mut column = vec![0.0; unknowns.len()];
+    g.bench_function("me_directional_derivative", |b| {
+        b.iter(|| {
+            p.get_directional_derivative(&unknowns, &[vr("state_qx")], &[1.0], &mut column).unwrap();
+            black_box(column[4])
+        })
+    });
+    g.bench_function("me_jacobian_33_columns", |b| {
+        b.iter(|| {
+            for &k in &knowns {
+                p.get_directional_derivative(&unknowns, &[k], &[1.0], &mut column).unwrap();
+            }
+            black_box(column[4])
         })
     });
     let mut c = hovering(false);
