@@ -96,6 +96,31 @@ pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mu
     }
 }
 
+/// The four arrays of GetDirectionalDerivative and GetAdjointDerivative (unknowns, knowns,
+/// seed, sensitivity), each with its count and its name in the standard's signature.
+pub type PartialArrays<'a> = (&'a [u32], &'a [u32], &'a [f64], &'a mut [f64]);
+
+/// # Safety
+/// Each non-NULL pointer points to as many elements as its count says, valid during the call;
+/// `sensitivity` is aliased by nothing else.
+pub unsafe fn partial_arrays<'a>(
+    (unknowns, n_unknowns): (*const u32, usize),
+    (knowns, n_knowns): (*const u32, usize),
+    (seed, n_seed): (*const f64, usize),
+    (sensitivity, n_sensitivity): (*mut f64, usize),
+    names: [&str; 4],
+) -> Result<PartialArrays<'a>, String> {
+    // SAFETY: the caller's contract, passed on to slice and slice_mut.
+    unsafe {
+        Ok((
+            slice(unknowns, n_unknowns, names[0])?,
+            slice(knowns, n_knowns, names[1])?,
+            slice(seed, n_seed, names[2])?,
+            slice_mut(sensitivity, n_sensitivity, names[3])?,
+        ))
+    }
+}
+
 /// The `n` category names of SetDebugLogging.
 ///
 /// # Safety

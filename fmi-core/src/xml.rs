@@ -469,6 +469,24 @@ pub fn checked_model_exchange<M: Model>() -> Option<&'static crate::me::MeInfo> 
     Some(me)
 }
 
+/// "true" if model `M` provides directional (and adjoint) derivatives, else "false".
+pub fn partials_flag<M: Model>() -> &'static str {
+    if M::provides_directional_derivatives() {
+        "true"
+    } else {
+        "false"
+    }
+}
+
+/// The capability flags `flags` with those named in `keys` (the standard's names of the partial
+/// derivatives' flags) set to what model `M` provides.
+pub fn with_partials<M: Model, const N: usize>(
+    flags: [(&'static str, &'static str); N],
+    keys: &[&str],
+) -> [(&'static str, &'static str); N] {
+    flags.map(|(k, v)| (k, if keys.contains(&k) { partials_flag::<M>() } else { v }))
+}
+
 /// The writer the standards' closures write their elements with.
 pub type XmlWriter = Writer<Vec<u8>>;
 

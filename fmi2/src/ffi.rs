@@ -8,7 +8,7 @@
 use std::ffi::CStr;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use fmi_core::ffi::{category_names, cstr, into_handle, slice, slice_mut};
+use fmi_core::ffi::{category_names, cstr, into_handle, partial_arrays, slice, slice_mut};
 
 use fmi_core::logging::{CMessage, Category, Level, Logger, Sink};
 use fmi_core::Model;
@@ -498,18 +498,12 @@ pub unsafe fn get_directional_derivative<M: Model>(
     dv_known: *const sys::fmi2Real,
     dv_unknown: *mut sys::fmi2Real,
 ) -> sys::fmi2Status {
+    let names = ["vUnknown_ref", "vKnown_ref", "dvKnown", "dvUnknown"];
     // SAFETY: see set_debug_logging; each pointer is checked non-NULL for a non-zero count.
     unsafe {
         with::<M>(c, |inst| {
-            let args = || -> Result<_, String> {
-                Ok((
-                    slice(unknowns, n_unknown, "vUnknown_ref")?,
-                    slice(knowns, n_known, "vKnown_ref")?,
-                    slice(dv_known, n_known, "dvKnown")?,
-                    slice_mut(dv_unknown, n_unknown, "dvUnknown")?,
-                ))
-            };
-            match args() {
+            let (u, k) = ((unknowns, n_unknown), (knowns, n_known));
+            match partial_arrays(u, k, (dv_known, n_known), (dv_unknown, n_unknown), names) {
                 Ok((u, k, dv, out)) => status(inst.get_directional_derivative(u, k, dv, out)),
                 Err(e) => {
                     let name = "fmi2GetDirectionalDerivative";

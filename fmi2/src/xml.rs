@@ -6,7 +6,7 @@ pub use fmi_core::xml::{
     causality, check_table, documentation_html_for, g, initial, log_categories, type_attributes, unit_definitions,
     variability,
 };
-use fmi_core::xml::{checked_model_exchange, ModelExchangeHeader};
+use fmi_core::xml::{checked_model_exchange, partials_flag, with_partials, ModelExchangeHeader};
 use fmi_core::xml::{
     dependency_text, ev, me_output_dependencies, model_description_skeleton, variable_attributes, BytesEnd, BytesStart,
     BytesText, Event, Header, XmlWriter,
@@ -33,21 +33,19 @@ pub fn model_description<M: Model>() -> String {
     let vars = M::variables();
     let guid = crate::guid_of::<M>();
     let me = checked_model_exchange::<M>();
-    let partials = if M::provides_directional_derivatives() { "true" } else { "false" };
-    let co_simulation =
-        CO_SIMULATION.map(|(k, v)| (k, if k == "providesDirectionalDerivative" { partials } else { v }));
+    let co_simulation = with_partials::<M, 10>(CO_SIMULATION, &["providesDirectionalDerivative"]);
     let header = Header {
         fmi_version: "2.0",
         identity: ("guid", &guid),
         generation_tool: "quadftc fmi2-cs",
         co_simulation: &co_simulation,
-        model_exchange: me.map(|m| model_exchange_header(m, partials)),
+        model_exchange: me.map(model_exchange_header::<M>),
     };
     model_description_skeleton::<M>(&header, vars, |w| scalar_variables(w, vars, me), |w| model_structure(w, vars, me))
 }
 
 /// The ModelExchange capability flags and the root's numberOfEventIndicators.
-fn model_exchange_header(me: &MeInfo, partials: &str) -> ModelExchangeHeader<'static> {
+fn model_exchange_header<M: Model>(me: &MeInfo) -> ModelExchangeHeader<'static> {
     let f = |k: &'static str, v: &str| (k, v.to_string());
     ModelExchangeHeader {
         flags: vec![
@@ -57,7 +55,7 @@ fn model_exchange_header(me: &MeInfo, partials: &str) -> ModelExchangeHeader<'st
             f("canNotUseMemoryManagementFunctions", "true"),
             f("canGetAndSetFMUstate", "true"),
             f("canSerializeFMUstate", "true"),
-            f("providesDirectionalDerivative", partials),
+            f("providesDirectionalDerivative", partials_flag::<M>()),
         ],
         root: vec![("numberOfEventIndicators", me.n_event_indicators().to_string())],
     }

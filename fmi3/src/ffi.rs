@@ -8,7 +8,7 @@
 use std::ffi::CStr;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use fmi_core::ffi::{category_names, cstr, into_handle, slice, slice_mut};
+use fmi_core::ffi::{category_names, cstr, into_handle, partial_arrays, slice, slice_mut};
 
 use fmi_core::logging::{CMessage, Category, Level, Logger, Sink};
 use fmi_core::{Error, Model};
@@ -716,18 +716,12 @@ pub unsafe fn partial_derivatives<M: Model>(
     sensitivity: *mut sys::fmi3Float64,
     n_sensitivity: usize,
 ) -> sys::fmi3Status {
+    let names = ["unknowns", "knowns", "seed", "sensitivity"];
     // SAFETY: see the note above; each pointer is checked non-NULL for a non-zero count.
     unsafe {
         with::<M>(c, |inst| {
-            let args = || -> Result<_, String> {
-                Ok((
-                    slice(unknowns, n_unknowns, "unknowns")?,
-                    slice(knowns, n_knowns, "knowns")?,
-                    slice(seed, n_seed, "seed")?,
-                    slice_mut(sensitivity, n_sensitivity, "sensitivity")?,
-                ))
-            };
-            match args() {
+            let (u, k) = ((unknowns, n_unknowns), (knowns, n_knowns));
+            match partial_arrays(u, k, (seed, n_seed), (sensitivity, n_sensitivity), names) {
                 Ok((u, k, s, out)) => status(inst.partial_derivatives(adjoint, u, k, s, out)),
                 Err(e) => {
                     let name = if adjoint { "fmi3GetAdjointDerivative" } else { "fmi3GetDirectionalDerivative" };

@@ -10,7 +10,9 @@ use fmi_core::xml::{
     check_table, dependency_text, documentation_html_for, ev, model_description_skeleton, type_attributes,
     variable_attributes, BytesEnd, BytesStart, Event, Header, XmlWriter,
 };
-use fmi_core::xml::{checked_model_exchange, me_output_dependencies, ModelExchangeHeader};
+use fmi_core::xml::{
+    checked_model_exchange, me_output_dependencies, partials_flag, with_partials, ModelExchangeHeader,
+};
 use fmi_core::{Causality, MeInfo, Model, Start, Terminal, Variable};
 
 use crate::instance::{instantiation_token, variables_with_time, Ty};
@@ -33,6 +35,9 @@ const CO_SIMULATION: [(&str, &str); 14] = [
     ("providesEvaluateDiscreteStates", "false"),
 ];
 
+/// The flags of the partial derivatives: both come from the model's directional derivative.
+const PARTIALS: [&str; 2] = ["providesDirectionalDerivatives", "providesAdjointDerivatives"];
+
 /// The modelDescription.xml text (FMI 3.0) of model `M`.
 pub fn model_description<M: Model>() -> String {
     // The table rules are the core's (units, starts, causality/variability, dependencies).
@@ -44,22 +49,19 @@ pub fn model_description<M: Model>() -> String {
     let vars = variables_with_time::<M>();
     let token = instantiation_token::<M>();
     let me = checked_model_exchange::<M>();
-    // Both directional and adjoint derivatives come from the model's directional derivative.
-    let partials = if M::provides_directional_derivatives() { "true" } else { "false" };
-    let provided = |k: &str| matches!(k, "providesDirectionalDerivatives" | "providesAdjointDerivatives");
-    let co_simulation = CO_SIMULATION.map(|(k, v)| (k, if provided(k) { partials } else { v }));
+    let co_simulation = with_partials::<M, 14>(CO_SIMULATION, &PARTIALS);
     let header = Header {
         fmi_version: "3.0",
         identity: ("instantiationToken", &token),
         generation_tool: "quadftc fmi3-cs",
         co_simulation: &co_simulation,
-        model_exchange: me.map(|m| model_exchange_header(m, partials)),
+        model_exchange: me.map(model_exchange_header::<M>),
     };
     model_description_skeleton::<M>(&header, &vars, |w| typed_variables(w, &vars, me), |w| model_structure::<M>(w, me))
 }
 
 /// The ModelExchange capability flags (FMI 3.0 counts the event indicators from ModelStructure).
-fn model_exchange_header(me: &MeInfo, partials: &str) -> ModelExchangeHeader<'static> {
+fn model_exchange_header<M: Model>(me: &MeInfo) -> ModelExchangeHeader<'static> {
     let f = |k: &'static str, v: &str| (k, v.to_string());
     ModelExchangeHeader {
         flags: vec![
@@ -67,8 +69,8 @@ fn model_exchange_header(me: &MeInfo, partials: &str) -> ModelExchangeHeader<'st
             f("canBeInstantiatedOnlyOncePerProcess", "false"),
             f("canGetAndSetFMUState", "true"),
             f("canSerializeFMUState", "true"),
-            f("providesDirectionalDerivatives", partials),
-            f("providesAdjointDerivatives", partials),
+            f("providesDirectionalDerivatives", partials_flag::<M>()),
+            f("providesAdjointDerivatives", partials_flag::<M>()),
             f("providesPerElementDependencies", "false"),
             f("needsCompletedIntegratorStep", if me.needs_completed_integrator_step { "true" } else { "false" }),
             f("providesEvaluateDiscreteStates", "false"),
