@@ -147,7 +147,8 @@ impl Slave {
         self.by_name.get(name).map(|&i| &self.vars[i]).ok_or_else(|| format!("{} has no variable {name}", self.name))
     }
 
-    fn check<T>(&self, what: &str, r: std::result::Result<T, fmi::fmi2::Fmi2Error>) -> Result<T> {
+    /// `what` is formatted only for an error (a step's context costs nothing when it succeeds).
+    fn check<T>(&self, what: impl std::fmt::Display, r: std::result::Result<T, fmi::fmi2::Fmi2Error>) -> Result<T> {
         r.map_err(|e| err_with_log(format!("{}: {what}: {e}", self.name)))
     }
 
@@ -162,7 +163,7 @@ impl Slave {
             (Kind::Integer, x) => self.inst.set_integer(&[var.vr], &[x.as_f64() as i32]).map(|_| ()),
             (Kind::Boolean, x) => self.inst.set_boolean(&[var.vr], &[(x.as_f64() != 0.0) as i32]).map(|_| ()),
         };
-        self.check(&format!("setting {}", var.name), r)
+        self.check(format_args!("setting {}", var.name), r)
     }
 
     pub fn get_vr(&mut self, var: &Var) -> Result<Value> {
@@ -170,19 +171,19 @@ impl Slave {
             Kind::Real => {
                 let mut x = [0.0];
                 let r = self.inst.get_real(&[var.vr], &mut x);
-                self.check(&format!("getting {}", var.name), r)?;
+                self.check(format_args!("getting {}", var.name), r)?;
                 Ok(Value::Real(x[0]))
             }
             Kind::Integer => {
                 let mut x = [0];
                 let r = self.inst.get_integer(&[var.vr], &mut x);
-                self.check(&format!("getting {}", var.name), r)?;
+                self.check(format_args!("getting {}", var.name), r)?;
                 Ok(Value::Integer(x[0]))
             }
             Kind::Boolean => {
                 let mut x = [0];
                 let r = self.inst.get_boolean(&[var.vr], &mut x);
-                self.check(&format!("getting {}", var.name), r)?;
+                self.check(format_args!("getting {}", var.name), r)?;
                 Ok(Value::Boolean(x[0] != 0))
             }
         }
@@ -246,7 +247,7 @@ impl Slave {
 
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<()> {
         let r = self.inst.do_step(t, h, true);
-        self.check(&format!("fmi2DoStep at t = {t}"), r).map(|_| ())
+        self.check(format_args!("fmi2DoStep at t = {t}"), r).map(|_| ())
     }
 
     pub fn outputs(&self) -> Vec<Var> {
@@ -572,7 +573,7 @@ impl CoSim {
                 let r = s.inst.set_real(&vrs, &vals).map(|_| ());
                 if r.is_err() {
                     let names: Vec<&str> = inputs[first..k].iter().map(|i| i.1).collect();
-                    s.check(&format!("setting {}", names.join(", ")), r)?;
+                    s.check(format!("setting {}", names.join(", ")), r)?;
                 }
                 continue;
             }
@@ -582,7 +583,7 @@ impl CoSim {
                 Kind::Integer => s.inst.set_integer(&[var.vr], &[v.as_f64() as i32]).map(|_| ()),
                 _ => s.inst.set_boolean(&[var.vr], &[(v.as_f64() != 0.0) as i32]).map(|_| ()),
             };
-            s.check(&format!("setting {name}"), r)?;
+            s.check(format_args!("setting {name}"), r)?;
             k += 1;
         }
         Ok(())
