@@ -6,6 +6,11 @@ without a fault, with raw reference steps and ramps, where every flag is a false
     cargo xtask campaign --runs 10000 --seed 1 [--engine native|fmpy] [--scheduler tcp://host:port] [--out DIR]
         [--raw-steps yes|no] [--vehicle-mass LO HI]
     cargo xtask campaign --healthy --runs 10000 --seed 1 [--out DIR] [--vehicle-mass LO HI]
+    cargo xtask campaign [--healthy] --wind --runs 1000 --seed 606 [--workers 1]
+
+--wind: the wind classes, a total loss of a rotor during a cruise at 0 to 12 m/s in wind,
+turbulence and drag (quadftc_sim.wind_campaign, which describes them; streams of their own:
+without --wind every seed draws the cases it drew before them).
 
 Each case is an entry of the experiment catalogue (experiments/catalog.toml's format) on the
 "physical" preset. The case distribution (numpy PCG64 seeded with --seed, drawn in case order,
@@ -331,6 +336,9 @@ def row_of(case: dict, m: dict | None = None, error: str | None = None) -> dict:
     """A result row: the case and what the run gave (or its error)."""
     if case.get("kind") == "healthy":
         return healthy_row_of(case, m, error)
+    if case.get("kind") in ("wind", "healthy_wind"):
+        from .wind_campaign import wind_row_of
+        return wind_row_of(case, m, error)
     row = {k: case[k] for k in CASE_FIELDS} | {k: "" for k in FIELDS if k not in CASE_FIELDS}
     if m is None:
         return row | {"status": "failed", "error": (error or "")[:2000].replace("\n", " | ")}
@@ -755,19 +763,26 @@ def run_campaign(runs: int, seed: int, out: Path, scheduler: str | None = None, 
                  window=(10.0, 20.0), after: float = 20.0, engine: str = "native", tell_motor_tau: str = "auto",
                  batch: int | None = None, inject_failure: list[int] = (), progress: bool = True,
                  vehicle_mass=None, raw_steps: bool = True, healthy: bool = False, stop: float = HEALTHY_STOP,
-                 overrides: dict | None = None) -> dict:
+                 overrides: dict | None = None, wind: bool = False) -> dict:
     """The fault campaign, or with `healthy` the healthy one (draw_healthy_cases: `stop` is its
-    flights' length; window, after and raw_steps are the fault campaign's). `overrides`:
-    {"ctrl": {..}, "plant": {..}}, parameters set in every run (a testing aid: a mismatch that
-    flags)."""
+    flights' length; window, after and raw_steps are the fault campaign's); with `wind` their
+    wind classes (wind_campaign.draw_wind_cases: window and after for both, no raw steps).
+    `overrides`: {"ctrl": {..}, "plant": {..}}, parameters set in every run (a testing aid: a
+    mismatch that flags)."""
     from dask.distributed import Client, LocalCluster, as_completed
+
+    from . import wind_campaign
 
     out.mkdir(parents=True, exist_ok=True)
     results = out / "results.csv"
     d = controller_defaults(fmu_path("quadftc"))
     tell = d["motor_tau"] if tell_motor_tau == "auto" else tell_motor_tau == "yes"
     meta = {"runs": runs, "seed": seed, "tell_motor_tau": tell, "build": build_id()}
-    meta |= {"kind": "healthy", "stop": stop} if healthy else {"window": list(window), "after": after}
+    if wind:
+        meta |= {"kind": "healthy_wind" if healthy else "wind", "window": list(window), "after": after}
+        raw_steps = False
+    else:
+        meta |= {"kind": "healthy", "stop": stop} if healthy else {"window": list(window), "after": after}
     # (without raw steps a fault campaign's directory is the one a build before them wrote)
     meta |= ({"vehicle_mass": list(vehicle_mass)} if vehicle_mass else {}) | (
         {"raw_steps": True} if raw_steps and not healthy else {}) | ({"overrides": overrides} if overrides else {})
@@ -780,13 +795,16 @@ def run_campaign(runs: int, seed: int, out: Path, scheduler: str | None = None, 
             raise SystemExit(f"{out} holds a campaign with other settings or of other FMUs ({old}, now {meta}); "
                              "use another --out or remove it")
     meta_path.write_text(json.dumps(meta))
-    if healthy:
+    if wind:
+        cases = wind_campaign.draw_wind_cases(runs, seed, d["m"], d["g"], tell, healthy, window, after, vehicle_mass,
+                                              d["vehicle"], d["vehicle"].get("K4", 0.01))
+    elif healthy:
         cat = Catalog.load()
         cases = draw_healthy_cases(runs, seed, d["m"], d["g"], tell, noise_preset(cat), flight_references(cat),
                                    vehicle_mass, d["vehicle"], stop)
     else:
         cases = draw_cases(runs, seed, d["m"], d["g"], tell, window, after, vehicle_mass, d["vehicle"], raw_steps)
-    fields = HEALTHY_FIELDS if healthy else FIELDS
+    fields = wind_campaign.WIND_FIELDS if wind else HEALTHY_FIELDS if healthy else FIELDS
     for c in cases:
         for side, params in (overrides or {}).items():
             c["entry"][side] |= params
@@ -841,6 +859,15 @@ def run_campaign(runs: int, seed: int, out: Path, scheduler: str | None = None, 
         w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()
         w.writerows(rows)
+    if wind:
+        s = wind_campaign.summarise_wind(rows, healthy)
+        flagged = {int(r["id"]) for r in rows if r["status"] == "ok" and r["false_alarm"] == "1"}
+        with open(out / "false_alarms.jsonl", "w") as f:  # each a case for `quadsim batch`
+            f.writelines(json.dumps(c["entry"]) + "\n" for c in cases if c["id"] in flagged)
+        (out / "summary.json").write_text(json.dumps(s, indent=2))
+        (out / "summary.md").write_text(wind_campaign.wind_markdown(s))
+        wind_campaign.wind_figures(rows, out, healthy)
+        return s
     if healthy:
         s = summarise_healthy(rows, cases)
         flagged = {int(r["id"]) for r in rows if r["status"] == "ok" and r["false_alarm"] == "1"}
@@ -876,15 +903,21 @@ def main(argv=None):
                     "before them, seed for seed)")
     ap.add_argument("--healthy", action="store_true",
                     help="the healthy campaign: no fault, raw reference steps and ramps; counts every flag")
+    ap.add_argument("--wind", action="store_true",
+                    help="the wind classes: a total loss of a rotor at cruise (0-12 m/s) in wind, turbulence and drag")
     ap.add_argument("--stop", type=float, default=HEALTHY_STOP, help="--healthy: each flight's length (s)")
     ap.add_argument("--inject-failure", type=int, nargs="*", default=[], help="case ids to corrupt (testing aid)")
     a = ap.parse_args(argv)
-    out = a.out or ROOT / "target" / ("healthy" if a.healthy else "campaign")
+    out = a.out or ROOT / "target" / (("healthy" if a.healthy else "campaign") + ("_wind" if a.wind else ""))
     t0 = time.time()
     s = run_campaign(a.runs, a.seed, out, a.scheduler, a.workers, tuple(a.fault_window), a.after, a.engine,
                      a.tell_motor_tau, a.batch, a.inject_failure, vehicle_mass=a.vehicle_mass,
-                     raw_steps=a.raw_steps == "yes", healthy=a.healthy, stop=a.stop)
-    print(healthy_markdown(s) if a.healthy else summary_markdown(s))
+                     raw_steps=a.raw_steps == "yes", healthy=a.healthy, stop=a.stop, wind=a.wind)
+    if a.wind:
+        from .wind_campaign import wind_markdown
+        print(wind_markdown(s))
+    else:
+        print(healthy_markdown(s) if a.healthy else summary_markdown(s))
     print(f"{s['runs']} runs in {out} ({time.time() - t0:.0f} s wall clock)")
 
 
