@@ -2,7 +2,9 @@
 references and Section 4.1's offsets come from the experiment catalogue.
 
 Every experiment gets its attitude and altitude, rotor forces, rates and an x-y ground track; a
-fault experiment also a zoom on the 2 s after the fault. Every plot has a legend that tells the
+fault experiment also a zoom on the 2 s after the fault; a wind experiment (wind, turbulence, a
+gust or drag beyond the paper's on the plant, docs/wind.md) also the wind at the vehicle and the
+airspeed. Every plot has a legend that tells the
 reference (dashed) from the response (solid).
 
 Usage: python -m quadftc_sim.figures target/demo
@@ -193,6 +195,44 @@ def fault_zoom(d, name, out):
     save(fig, out / f"{name}_fault_zoom.png")
 
 
+# The plant parameters that make an experiment a wind experiment when any is not 0.
+WIND_PARAMS = ["wind_speed", "turbulence_w20", "gust_amplitude"] + [
+    f"{k}_{a}" for k in ("rotor_drag", "parasitic_drag") for a in "xyz"]
+
+
+def is_wind(s) -> bool:
+    return s is not None and any(float(s.plant.get(k, 0.0)) != 0.0 for k in WIND_PARAMS)
+
+
+def wind(d, name, out):
+    """The wind at the vehicle (the plant's wind_at_x/y/z, world frame) and the airspeed
+    against the ground speed, with the gust's start and the fault."""
+    s = spec_of(name)
+    t = d["time"]
+    fig, ax = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    for c in "xyz":
+        ax[0].plot(t, d[f"wind_at_{c}"], lw=0.8, label=f"wind at the vehicle, {c} (world)")
+    ax[0].plot(t, np.sqrt(d["wind_at_x"] ** 2 + d["wind_at_y"] ** 2 + d["wind_at_z"] ** 2), lw=1, color="k",
+               label="its magnitude")
+    ax[1].plot(t, d["airspeed"], lw=1, label="airspeed |v - wind|")
+    ax[1].plot(t, np.sqrt(d["x_dot"] ** 2 + d["y_dot"] ** 2 + d["z_dot"] ** 2), lw=1, ls="--",
+               label="ground speed |v|")
+    ax[0].set_ylabel("wind [m/s]")
+    ax[1].set_ylabel("speed [m/s]")
+    ax[1].set_xlabel("time [s]")
+    gust = float(s.plant.get("gust_amplitude", 0.0)) if s else 0.0
+    for a in ax:
+        if gust:
+            a.axvline(float(s.plant.get("gust_start", 0.0)), color="C3", ls="-.", lw=1,
+                      label=f"gust of {gust:g} m/s starts")
+        mark_fault(a, t_fault_of(name))
+        finish(a, loc="upper left")
+    w20 = float(s.plant.get("turbulence_w20", 0.0)) if s else 0.0
+    fig.suptitle(f"{name}: the wind at the vehicle and the airspeed"
+                 + (f" (turbulence W20 = {w20:g} m/s)" if w20 else ""))
+    save(fig, out / f"{name}_wind.png")
+
+
 def fault_estimation(d, name, out):
     """Fig. 4: estimated lost thrust against the true offsets."""
     t = d["time"]
@@ -248,6 +288,8 @@ def main():
         s = spec_of(name)
         if s is not None and s.fault_time() is not None and any("offsets" in f for f in s.faults):
             fault_estimation(d, name, out)
+        if is_wind(s) and "wind_at_x" in d.dtype.names:
+            wind(d, name, out)
         made += 1
     comparison(out)
     print(f"figures for {made} experiments in {out}")
