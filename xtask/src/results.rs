@@ -13,6 +13,8 @@ const CAMPAIGNS: &[(&str, &str)] = &[
     ("campaign", "Fault campaign"),
     ("campaign-vehicles", "Fault campaign over vehicle sizes"),
     ("healthy", "Healthy campaign (false alarms)"),
+    ("campaign_wind", "Fault campaign at cruise in wind"),
+    ("healthy_wind", "Healthy campaign at cruise in wind (false alarms)"),
 ];
 /// Fault campaigns on further seeds: target/campaign-seed-<S> (`--out target/campaign-seed-<S>`),
 /// in the order of their names.
@@ -77,16 +79,17 @@ fn campaign_command(dir: &Path, name: &str) -> String {
     let meta = read(&dir.join("campaign.json")).unwrap_or_default();
     let runs = json_number(&meta, "runs").unwrap_or_else(|| "N".into());
     let seed = json_number(&meta, "seed").unwrap_or_else(|| "S".into());
-    let healthy = meta.contains("\"kind\": \"healthy\"") || (meta.is_empty() && name == "healthy");
-    let mut cmd =
-        format!("cargo xtask campaign{} --runs {runs} --seed {seed}", if healthy { " --healthy" } else { "" });
+    let wind = meta.contains("\"kind\": \"wind\"") || meta.contains("\"kind\": \"healthy_wind\"");
+    let healthy = meta.contains("\"kind\": \"healthy") || (meta.is_empty() && name.starts_with("healthy"));
+    let flags = format!("{}{}", if healthy { " --healthy" } else { "" }, if wind { " --wind" } else { "" });
+    let mut cmd = format!("cargo xtask campaign{flags} --runs {runs} --seed {seed}");
     if meta.contains("\"raw_steps\": false") {
         cmd.push_str(" --raw-steps no");
     }
     if let Some(v) = json_list(&meta, "vehicle_mass") {
         cmd.push_str(&format!(" --vehicle-mass {}", v.join(" ")));
     }
-    let default_out = if healthy { "healthy" } else { "campaign" };
+    let default_out = format!("{}{}", if healthy { "healthy" } else { "campaign" }, if wind { "_wind" } else { "" });
     if name != default_out {
         cmd.push_str(&format!(" --out target/{name}"));
     }
@@ -162,6 +165,13 @@ mod tests {
         );
         fs::write(dir.join("campaign.json"), r#"{"runs": 1000, "seed": 3, "build": "x"}"#).unwrap();
         assert_eq!(campaign_command(&dir, "campaign"), "cargo xtask campaign --runs 1000 --seed 3");
+        fs::write(dir.join("campaign.json"), r#"{"runs": 500, "seed": 707, "kind": "healthy_wind"}"#).unwrap();
+        assert_eq!(
+            campaign_command(&dir, "healthy_wind"),
+            "cargo xtask campaign --healthy --wind --runs 500 --seed 707"
+        );
+        fs::write(dir.join("campaign.json"), r#"{"runs": 1000, "seed": 606, "kind": "wind"}"#).unwrap();
+        assert_eq!(campaign_command(&dir, "campaign_wind"), "cargo xtask campaign --wind --runs 1000 --seed 606");
         fs::remove_dir_all(&dir).unwrap();
     }
 
