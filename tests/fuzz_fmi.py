@@ -152,6 +152,8 @@ class Fmu:
         self.identifier = md.find("CoSimulation").get("modelIdentifier")
         # The plant also declares Model Exchange (docs/model_exchange.md): fmuType 0 is its.
         self.model_exchange = md.find("ModelExchange") is not None
+        # The plant provides directional derivatives (docs/model_exchange.md, "The Jacobian").
+        self.directional = md.find("CoSimulation").get("providesDirectionalDerivative") == "true"
         enums = enumeration_ranges(md)
         self.vars = [Var(i + 1, sv, enums) for i, sv in enumerate(md.find("ModelVariables"))]
         self.by_type = {t: [v for v in self.vars if v.type == t] for t in ("Real", "Integer", "Boolean", "String")}
@@ -530,8 +532,29 @@ class Fuzzer:
     STATUS = ["fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus",
               "fmi2GetStringStatus"]
 
+    def op_directional(self):
+        """fmi2GetDirectionalDerivative of an FMU that provides it: nothing asked (OK wherever the
+        table allows the call), or in Co-Simulation an output along an input at a communication
+        point (OK, and 0: the inputs act from the next step on)."""
+        legal = self.t.state in GET_ALLOWED
+        reals = [v for v in self.fmu.outputs if v.type == "Real"]
+        inputs = [v for v in self.fmu.by_type["Real"] if v.causality == "input"]
+        if self.t.state in ("stepComplete", "terminated") and reals and inputs and self.rng.random() < 0.5:
+            u, k = vr_array([self.rng.choice(reals).vr]), vr_array([self.rng.choice(inputs).vr])
+            seed, out = (C.c_double * 1)(1.0), (C.c_double * 1)(7.0)
+            st = self.call("fmi2GetDirectionalDerivative", "GetDirectionalDerivative(output, input)", OK, u, 1, k, 1,
+                           seed, out)
+            if st == OK and out[0] != 0.0:
+                self.failures.append({"seed": self.seed, "call": "GetDirectionalDerivative", "got": out[0],
+                                      "expected": 0.0})
+            return
+        self.call("fmi2GetDirectionalDerivative", "GetDirectionalDerivative(nothing)", OK if legal else ERROR,
+                  None, 0, None, 0, None, None)
+
     def op_unsupported(self, fn=None):
         fn = fn or self.rng.choice(self.UNSUPPORTED)
+        if fn == "fmi2GetDirectionalDerivative" and self.fmu.directional:
+            return self.op_directional()
         args = {"fmi2GetDirectionalDerivative": (None, 0, None, 0, None, None),
                 "fmi2SetRealInputDerivatives": (None, 0, None, None),
                 "fmi2GetRealOutputDerivatives": (None, 0, None, None),

@@ -68,7 +68,8 @@ impl<M: Model, D: Dialect> Instance<M, D> {
         if let Some(k) = seed.iter().position(|s| !s.is_finite()) {
             return Err(format!("seed[{k}] = {} is not finite", Num(seed[k])));
         }
-        if self.state() == State::InitializationMode {
+        // Nothing asked needs nothing computed (and no initialization).
+        if self.state() == State::InitializationMode && !unknowns.is_empty() {
             self.ensure_initialized_pub()?;
         }
         Ok(())
@@ -97,6 +98,9 @@ impl<M: Model, D: Dialect> Instance<M, D> {
         self.check_partials(unknowns, knowns, seed, ("nKnowns", knowns.len()))?;
         if sensitivity.len() != unknowns.len() {
             return Err(format!("nSensitivity = {}, but nUnknowns = {}", sensitivity.len(), unknowns.len()));
+        }
+        if unknowns.is_empty() {
+            return Ok(());
         }
         self.partials(unknowns, knowns, seed, sensitivity)
     }
