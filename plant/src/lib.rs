@@ -60,8 +60,14 @@ fn quat(x: &SVector<f64, 13>) -> UnitQuaternion<f64> {
 
 /// Nearest angle to `prev` that equals `a` modulo 2 pi.
 fn unwrap_near(a: f64, prev: f64) -> f64 {
+    a + turns_near(a, prev)
+}
+
+/// The whole turns (a multiple of 2 pi) that take `a` nearest to `prev` (a constant of the
+/// Jacobian: sim::me's outputs add it to a dual-number yaw).
+fn turns_near(a: f64, prev: f64) -> f64 {
     let tau = std::f64::consts::TAU;
-    a + tau * ((prev - a) / tau).round()
+    tau * ((prev - a) / tau).round()
 }
 
 impl Dynamics {

@@ -20,7 +20,7 @@ use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 use super::{Measurement, Sim, SimEvent};
-use crate::{unwrap_near, Dynamics, CRASH_TILT};
+use crate::{turns_near, unwrap_near, Dynamics, CRASH_TILT};
 use quad_model::dynamics::rigid_body_rhs_in_air;
 use quad_model::kinematics::euler_rates_from_body;
 use quad_model::mixer::wrench;
@@ -513,9 +513,7 @@ impl Sim {
         };
         let q = UnitQuaternion::new_unchecked(Quaternion::new(x[6], x[7], x[8], x[9]));
         let (phi, theta, psi) = q.euler_angles();
-        let psi_re: f64 = psi.to_subset_unchecked();
-        let tau = std::f64::consts::TAU;
-        let euler = Vector3::new(phi, theta, psi + k(tau * ((psi_c - psi_re) / tau).round()));
+        let euler = Vector3::new(phi, theta, psi + k(turns_near(psi.to_subset_unchecked(), psi_c)));
         let (pos, vel, w) =
             (Vector3::new(x[0], x[1], x[2]), Vector3::new(x[3], x[4], x[5]), Vector3::new(x[10], x[11], x[12]));
         let wind = self.wind.at_gust(&pos, &Vector3::new(u[12], u[13], u[14]), x[17]);
