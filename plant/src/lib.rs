@@ -257,11 +257,20 @@ impl Quad {
         kind: ModelKind,
         pos: Vector3<f64>,
         psi: f64,
-        rotors: Rotors,
+        mut rotors: Rotors,
         ground: bool,
         crash_speed: f64,
     ) -> Self {
         let on_ground = ground && pos[2] <= 0.0;
+        // A vehicle placed in the air is in hover trim: its rotors already give the hover thrust
+        // (capped at F_max), as the controller assumes at its start. Started from rest, a lag
+        // would drop it at every start (30 mm at 50 ms), and three rotors spinning up beside a
+        // rotor lost from the start would react on the body as a yaw impulse no fault gives.
+        // On the ground the rotors start at rest.
+        if !on_ground {
+            let f = vehicle.hover_thrust();
+            rotors.lagged = Vector4::repeat(if rotors.limits { f.min(rotors.f_max) } else { f });
+        }
         Quad {
             vehicle,
             dyn_: Dynamics::at_rest(

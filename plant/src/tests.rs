@@ -200,6 +200,37 @@ fn euler_rates_stay_finite_through_the_singularity() {
 }
 
 #[test]
+fn a_vehicle_placed_in_the_air_starts_in_hover_trim_and_one_on_the_ground_at_rest() {
+    let v = Vehicle::default();
+    let start = |z0: f64, f_max: f64| {
+        Quad::new(v, ModelKind::RigidBody, Vector3::new(0.0, 0.0, z0), 0.0, Rotors::new(f_max, true, 0.05), true, 1.0)
+    };
+    assert_eq!(start(1.0, 10.0).rotors.lagged, hover(&v));
+    assert_eq!(start(1.0, 1.0).rotors.lagged, Vector4::repeat(1.0), "capped at F_max");
+    assert_eq!(start(0.0, 10.0).rotors.lagged, Vector4::zeros());
+    // Held at the hover command through a 50 ms lag, it neither drops nor turns (from rest it
+    // dropped about 30 mm within 0.2 s).
+    let mut q = start(1.0, 10.0);
+    run(&mut q, &hover(&v), 0.2, 1e-3);
+    let o = q.dyn_.outputs();
+    assert!((o.pos[2] - 1.0).abs() < 1e-12 && o.body_rates.norm() < 1e-12, "{:?} {:?}", o.pos, o.body_rates);
+    // A rotor lost from the start: the three left were already spinning, no yaw impulse (from
+    // rest their spin-up gave the body 0.15 rad/s of yaw rate in the first millisecond, 50 times
+    // what their yaw drag gives).
+    let lost = Vector4::new(0.0, 1.0, 0.0, 0.0);
+    let yaw_rate_after_1ms = |mut q: Quad| {
+        q.substep(&hover(&v), &lost, &Vector4::zeros(), 1e-3);
+        q.dyn_.outputs().body_rates[2]
+    };
+    let mut from_rest = start(1.0, 10.0);
+    from_rest.rotors.lagged = Vector4::zeros();
+    let (r, r_rest) = (yaw_rate_after_1ms(start(1.0, 10.0)), yaw_rate_after_1ms(from_rest));
+    // (what is left is the yaw drag torque of the three rotors, eq. 2, over 1 ms)
+    let drag = wrench(&v, &Vector4::new(1.0, 0.0, 1.0, 1.0).component_mul(&hover(&v)))[3] * 1e-3 / v.iz;
+    assert!((r - drag).abs() < 0.01 * drag.abs() && r_rest.abs() > 40.0 * r.abs(), "r = {r}, drag {drag}, {r_rest}");
+}
+
+#[test]
 fn a_lagging_rotor_reacts_on_the_body_about_z() {
     // Rotor 4 (spinning about +z) stopped with a 50 ms lag, the others held: the body takes up
     // the angular momentum the rotors give away, Iz dr = -J_m dOmega (yaw drag aside: K3 off).
@@ -277,8 +308,9 @@ fn reference_flights_digest(setup: impl Fn(&mut sim::SimConfig) -> sim::Sim) -> 
 }
 
 /// The digest of [`reference_flights_digest`] as the plant gave it before wind, aerodynamic drag
-/// and the spin-down lag existed (libm results may differ in the last bit on other platforms).
-const REFERENCE_DIGEST: u64 = 0xc9c19c2f7e20a6f4;
+/// and the spin-down lag existed, with the start in hover trim (Quad::new; libm results may
+/// differ in the last bit on other platforms).
+const REFERENCE_DIGEST: u64 = 0x96f3ebd39aa3bb9c;
 
 #[test]
 #[cfg(all(target_os = "linux", target_arch = "x86_64"))]
