@@ -44,6 +44,19 @@ impl Common {
     }
 }
 
+/// Writes a line to stdout. A reader that has gone away (`quadsim --list | head`) ends the
+/// program quietly, as Unix tools do, where println! would panic.
+fn say(line: impl std::fmt::Display) {
+    writeln!(std::io::stdout().lock(), "{line}").unwrap_or_else(|e| stdout_failed(e));
+}
+
+fn stdout_failed(e: std::io::Error) -> ! {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        std::process::exit(0);
+    }
+    die(&format!("stdout: {e}"))
+}
+
 fn die(msg: &str) -> ! {
     eprintln!("quadsim: {msg}");
     std::process::exit(2)
@@ -111,7 +124,7 @@ fn experiments(c: Common) {
             "--set" => sets.push(it.next().unwrap_or_else(|| die("--set side.name=value"))),
             "--list" => {
                 for e in &cat.entries {
-                    println!("{}\t{}\t{}", e.name, e.tags.join(","), e.description);
+                    say(format_args!("{}\t{}\t{}", e.name, e.tags.join(","), e.description));
                 }
                 return;
             }
@@ -128,11 +141,11 @@ fn experiments(c: Common) {
         die(&format!("no experiment matches {names:?}; --list shows them"));
     }
     std::fs::create_dir_all(&out).unwrap_or_else(|e| die(&format!("{}: {e}", out.display())));
-    println!(
+    say(
         "| experiment | detected | detection | switch | alt. drop | recovery (5 cm) | horiz. RMS after fault | \
-        final yaw rate | outcome |"
+        final yaw rate | outcome |",
     );
-    println!("|---|---|---|---|---|---|---|---|---|");
+    say("|---|---|---|---|---|---|---|---|---|");
     let mut failed = false;
     for (i, mut s) in chosen.into_iter().enumerate() {
         if let Some(h) = step {
@@ -148,7 +161,7 @@ fn experiments(c: Common) {
                 tr.write_csv(&out.join(format!("{}.csv", s.name))).unwrap_or_else(|e| die(&format!("CSV: {e}")));
                 let m = Metrics::of_spec(&s, &tr);
                 eprintln!(" {:.1} s", t0.elapsed().as_secs_f64());
-                println!("{}", table_row(&s, &m));
+                say(table_row(&s, &m));
             }
             Err(err) => {
                 failed = true;
@@ -220,7 +233,7 @@ fn named_specs(cat: &Catalog, names: &[String]) -> Vec<Spec> {
 
 fn entries(c: Common) {
     for e in &c.catalog().entries {
-        println!("{}", serde_json::to_string(e).unwrap_or_else(|e| die(&e.to_string())));
+        say(serde_json::to_string(e).unwrap_or_else(|e| die(&e.to_string())));
     }
 }
 
@@ -231,14 +244,14 @@ fn schedule(c: Common) {
     let mut out = std::io::BufWriter::new(std::io::stdout().lock());
     for s in named_specs(&cat, &names) {
         let j = s.schedule(inputs).unwrap_or_else(|e| die(&e));
-        writeln!(out, "{j}").unwrap_or_else(|e| die(&e.to_string()));
+        writeln!(out, "{j}").unwrap_or_else(|e| stdout_failed(e));
     }
-    out.flush().unwrap_or_else(|e| die(&e.to_string()));
+    out.flush().unwrap_or_else(|e| stdout_failed(e));
 }
 
 fn metrics(c: Common) {
     if c.rest == ["--columns"] {
-        println!("{}", serde_json::json!(COLUMNS));
+        say(serde_json::json!(COLUMNS));
         return;
     }
     let cat = c.catalog();
@@ -253,7 +266,7 @@ fn metrics(c: Common) {
         die(&format!("{trace}: the metrics need the columns {missing:?}"));
     }
     let m = Metrics::of_spec(&spec, &tr);
-    println!("{}", serde_json::json!({ "metrics": m.to_json(), "violations": violations(&spec, &m) }));
+    say(serde_json::json!({ "metrics": m.to_json(), "violations": violations(&spec, &m) }));
 }
 
 fn main() {
