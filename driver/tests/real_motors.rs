@@ -565,3 +565,29 @@ fn above_the_plan_margin_the_spin_mode_is_the_law_bit_for_bit() {
         assert!(a.col(c).iter().zip(b.col(c)).all(|(x, y)| x.to_bits() == y.to_bits()), "{c} differs");
     }
 }
+
+#[test]
+fn a_vehicle_started_in_hover_neither_drops_under_a_lag_nor_is_lost_with_a_rotor_lost_from_the_start() {
+    quad_testkit::needs_fmus!();
+    // Hovering at 1 m from t = 0 with a 50 ms lag told: the plant's rotors already give the
+    // hover thrust (started at rest they dropped the vehicle 30 mm in the first 0.2 s).
+    let e = Experiment::of("ssp_hover_physical").named("hover_lag50").both("motor_tau", 0.05).stop(2.0);
+    let (tr, m) = run(&e);
+    let worst = tr.col("z").iter().map(|z| (z - 1.0).abs()).fold(0.0, f64::max);
+    assert!(worst < 1e-3 && !m.false_alarm, "altitude error {worst} m, false alarm {}", m.false_alarm);
+    // A rotor lost from t = 0 (set in initialization): read at first as an implausible yaw
+    // impulse of the other rotors' spin-up, not flagged for 0.2 s, and the vehicle crashed.
+    for (rotor, tau) in [(1, 0.0), (2, 0.03), (3, 0.0), (4, 0.05)] {
+        let e = Experiment::of("ssp_hover_physical")
+            .named(&format!("lost_from_the_start_r{rotor}_lag{tau}"))
+            .loss(rotor, 0.0, 1.0)
+            .both("motor_tau", tau)
+            .stop(30.0);
+        let (_, m) = run(&e);
+        let n = e.name();
+        assert_eq!(m.detected_rotor, rotor as i32, "{n}: diagnosis");
+        assert!(m.detection_time.unwrap() <= 0.010, "{n}: flagged after {:?} s", m.detection_time);
+        assert!(!m.lost && m.max_alt_drop < 0.05, "{n}: lost {}, altitude drop {}", m.lost, m.max_alt_drop);
+        in_limits(&e, &m);
+    }
+}
