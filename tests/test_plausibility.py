@@ -12,10 +12,12 @@ MEAS = ["phi", "theta", "psi", "phi_dot", "theta_dot", "psi_dot", "x", "y", "z",
 PHYSICAL = {"ftc_mode": 2, "thrust_limits": True, "F_max": 3.985}
 
 
-def fly(secs, h=1e-3, wire=lambda m: m, ctrl=None, plant=None, refs=lambda t: {"z_ref": 1.0}, set_inputs=True):
+def fly(secs, h=1e-3, wire=lambda m: m, ctrl=None, plant=None, refs=lambda t: {"z_ref": 1.0}, set_inputs=True,
+        extent=None):
     """The pair in the physical setting from hover at 1 m, the plant's outputs passed to the
     controller through `wire` (a dict of the measurements in, the dict the controller gets
-    out); returns the controller's warnings and the last failed_rotor and z."""
+    out); returns the controller's warnings and the last failed_rotor and z. `extent`: a dict
+    that gets the largest |x|, |y| and |z - 1| of the flight."""
     c, p = Slave(fmu_path("quadftc")), Slave(fmu_path("quadplant"))
     try:
         for k, v in (PHYSICAL | (ctrl or {})).items():
@@ -44,6 +46,9 @@ def fly(secs, h=1e-3, wire=lambda m: m, ctrl=None, plant=None, refs=lambda t: {"
                 p.set(f"F_cmd_{i}", c.get(f"F_cmd_{i}"))
             c.call("doStep", t, h)
             p.call("doStep", t, h)
+            if extent is not None:
+                for n, v in (("x", p.get("x")), ("y", p.get("y")), ("z", p.get("z") - 1.0)):
+                    extent[n] = max(extent.get(n, 0.0), abs(v))
         # (fmpy's logger proxy is one for the process: the lines may be in either list)
         warnings = [m for s in (c, p) for status, _, m in s.log if status == 1 and "quadplant" not in m]
         return warnings, c.get("failed_rotor"), p.get("z")
@@ -93,6 +98,21 @@ def test_a_communication_step_beyond_the_tested_range():
     warnings, _, _ = fly(0.2, h=0.05)
     w = one(warnings, "communication step h = 0.05 s", "beyond the tested range")
     assert "0.02" in w
+
+
+@pytest.mark.parametrize("name,value,unit,of,h", [("x_ref_dot", 50.0, "m/s", "x_ref", 1e-3),
+                                                  ("y_ref_dot", -3.0, "m/s", "y_ref", 20e-3),
+                                                  ("z_ref_ddot", 5.0, "m/s2", "z_ref_dot", 1e-3)])
+def test_a_feed_forward_its_reference_does_not_follow(name, value, unit, of, h):
+    # typed as if it were a command of its own, the reference held: the vehicle ran away (x_ref_dot
+    # = 50 m/s flew it 800 m in 30 s, z_ref_ddot = 5 m/s2 climbed it to 1270 m); now it is not
+    # flown, with one warning, and the vehicle holds its reference
+    ext = {}
+    warnings, failed, z = fly(6.0, h=h, refs=lambda t: {"z_ref": 1.0} | ({name: value} if t >= 1.0 else {}),
+                              extent=ext)
+    w = one(warnings, f"{name} = {value:g} {unit}", f"{of} does not move as its feed-forward says", "not flown")
+    assert "fmi2DoStep" in w or "fmi2GetReal" in w, w
+    assert failed == 0 and max(ext.values()) < 0.3, (ext, warnings)
 
 
 def test_f_max_below_hover_thrust_is_an_error_at_initialization():

@@ -228,6 +228,9 @@ impl Controller {
         let inp = &measured(cfg, inp);
         // The references as flown: raw jumps shaped to what the vehicle can follow.
         let shaped = if cfg.shape_references { s.shaper.shape(&g.shape, inp, fresh, cfg.ts) } else { *inp };
+        if let Some((var, value)) = s.shaper.ff.first {
+            s.plausibility.feed_forward(var, value);
+        }
         let inp = &shaped;
         let obs = observe::correct(cfg, d, s, g, inp, fresh);
         if fresh && s.indicators.failed.is_none() {

@@ -7,7 +7,9 @@
 //!   about 57 times (or a 57th of) the integral of its rate; roll or pitch beyond a full turn;
 //! - altitude positive down: the vertical velocity changes against what the thrust commanded
 //!   gives, over two windows in a row;
-//! - body rates unconnected: p, q, r stay at their start values while the Euler rates move.
+//! - body rates unconnected: p, q, r stay at their start values while the Euler rates move;
+//! - a feed-forward its reference does not follow (raised by the reference shaper, which does
+//!   not fly it: control::shape).
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -18,6 +20,7 @@ use crate::io::Inputs;
 pub const DEGREES: u8 = 1;
 pub const Z_DOWN: u8 = 2;
 pub const RATES_UNCONNECTED: u8 = 4;
+pub const FEED_FORWARD: u8 = 8;
 
 /// Length of a check window [s].
 pub const WINDOW: f64 = 0.25;
@@ -33,7 +36,9 @@ pub struct Plausibility {
     /// causes found so far (bits)
     pub raised: u8,
     /// the value that raised each cause, by bit index (for the log)
-    pub value: [f64; 3],
+    pub value: [f64; 4],
+    /// the feed-forward of FEED_FORWARD: 0..5 for x_ref_dot .. z_ref_dot, x_ref_ddot .. z_ref_ddot
+    pub ff_var: u8,
     /// body rates and Euler rates at the first measurement, and whether the body rates have
     /// changed since
     pub rates0: Option<(Vector3<f64>, Vector3<f64>)>,
@@ -92,13 +97,28 @@ impl Plausibility {
         if self.against >= 2 {
             self.raise(Z_DOWN, vz);
         }
-        *self = Plausibility { raised: self.raised, value: self.value, against: self.against, ..Default::default() }
-            .keeping(self.rates0, self.rates_moved);
+        *self = Plausibility {
+            raised: self.raised,
+            value: self.value,
+            ff_var: self.ff_var,
+            against: self.against,
+            ..Default::default()
+        }
+        .keeping(self.rates0, self.rates_moved);
     }
 
     fn keeping(mut self, rates0: Option<(Vector3<f64>, Vector3<f64>)>, moved: bool) -> Self {
         (self.rates0, self.rates_moved) = (rates0, moved);
         self
+    }
+
+    /// The reference shaper found feed-forward `var` (Plausibility::ff_var) at `value` not
+    /// followed by its reference.
+    pub fn feed_forward(&mut self, var: u8, value: f64) {
+        if self.raised & FEED_FORWARD == 0 {
+            self.ff_var = var;
+        }
+        self.raise(FEED_FORWARD, value);
     }
 
     fn raise(&mut self, cause: u8, value: f64) {
@@ -111,7 +131,7 @@ impl Plausibility {
     pub fn is_finite(&self) -> bool {
         let r = self.rates0.is_none_or(|(a, b)| a.iter().chain(b.iter()).all(|x| x.is_finite()));
         let v = [self.t, self.vz0, self.acc_int, self.angles0[0], self.angles0[1], self.rate_int[0], self.rate_int[1]];
-        r && v.iter().all(|x| x.is_finite())
+        r && v.iter().all(|x| x.is_finite()) && self.ff_var < 6
     }
 }
 

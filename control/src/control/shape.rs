@@ -14,6 +14,16 @@
 //! limit moves over that time. A reference with consistent feed-forward (the catalogue's circles
 //! and lines) or that moves within the limits passes unchanged, bit for bit; a ramp without
 //! feed-forward faster than the limits is followed at the limits (a sequence of small jumps).
+//!
+//! A feed-forward is the reference's own derivative. One that its reference does not follow
+//! (a velocity typed while the position stays, an acceleration while the velocity stays) would
+//! otherwise be taken, measurement after measurement, as a jump of the reference, and the
+//! shaped reference would run away at the feed-forward less the speed limit (x_ref_dot = 50 m/s
+//! with x_ref held flew 800 m in 30 s). Where two measurements in a row show the feed-forward
+//! claiming motion beyond the limits while its reference stays exactly where it was, alike (a
+//! step shows once), that feed-forward is not flown ([`Unfollowed`]): the vehicle holds the
+//! position. A reference that moves is left to the offset as before (a raw ramp against a line
+//! is a manoeuvre: the campaigns fly those).
 
 use nalgebra::{SVector, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
@@ -110,6 +120,57 @@ fn clamp_norm<const N: usize>(v: SVector<f64, N>, max: f64) -> SVector<f64, N> {
     }
 }
 
+/// Feed-forward its reference does not follow, per axis (x, y, z).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Unfollowed {
+    /// the velocity and acceleration feed-forward not flown [m/s, m/s2]
+    pub vel: Vector3<f64>,
+    pub acc: Vector3<f64>,
+    /// the mismatch of the last fresh measurement [m/s, m/s2], if it was beyond the limits with
+    /// the reference held
+    pub vel_miss: [Option<f64>; 3],
+    pub acc_miss: [Option<f64>; 3],
+    /// the jump of each reference taken into the offset at the last fresh measurement (undone
+    /// where it proves to be the first of a feed-forward its reference does not follow)
+    pub taken: [f64; 3],
+    /// the jumps of the velocity feed-forward taken into the offset's velocity at the last two
+    /// fresh measurements (a feed-forward that arrives as a jump is found unfollowed one or
+    /// two measurements later)
+    pub taken_vel: [[f64; 3]; 2],
+    /// the first feed-forward of the run found unfollowed: (0..5 for x_ref_dot .. z_ref_dot,
+    /// x_ref_ddot .. z_ref_ddot; its value)
+    pub first: Option<(u8, f64)>,
+}
+
+impl Unfollowed {
+    fn is_zero(&self) -> bool {
+        self.vel == Vector3::zeros() && self.acc == Vector3::zeros()
+    }
+
+    fn is_finite(&self) -> bool {
+        let misses = self.vel_miss.iter().chain(self.acc_miss.iter()).flatten();
+        self.vel
+            .iter()
+            .chain(self.acc.iter())
+            .chain(misses)
+            .chain(self.taken.iter())
+            .chain(self.taken_vel.iter().flatten())
+            .all(|x| x.is_finite())
+            && self.first.is_none_or(|(v, x)| v < 6 && x.is_finite())
+    }
+}
+
+/// Whether a mismatch `miss` between a feed-forward and its reference, `beyond` the limits and
+/// `overstated` (the reference did not move at all), repeats the last
+/// measurement's alike (same sign, within half its size): a feed-forward its reference does not
+/// follow, not a step of the reference (which shows once). Records this one for the next.
+fn persists(last: &mut Option<f64>, miss: f64, beyond: bool, overstated: bool) -> bool {
+    let counts = beyond && overstated;
+    let alike = last.is_some_and(|m| m * miss > 0.0 && (m - miss).abs() <= 0.5 * m.abs().max(miss.abs()));
+    *last = counts.then_some(miss);
+    counts && alike
+}
+
 /// The shaper's state (part of the controller state).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Shaper {
@@ -123,6 +184,8 @@ pub struct Shaper {
     pub since: u32,
     /// the position and heading measured then
     pub here: [f64; 4],
+    /// feed-forward its reference does not follow (not flown)
+    pub ff: Unfollowed,
 }
 
 impl Shaper {
@@ -144,19 +207,11 @@ impl Shaper {
             match self.last {
                 // The first tick: a reference away from the vehicle is a jump from where it is.
                 None => {
-                    self.take(lim, |i| raw[i] - here[i], |_| f64::INFINITY);
+                    self.take(|i| if (raw[i] - here[i]).abs() > lim.jump { raw[i] - here[i] } else { 0.0 });
                 }
                 Some((prev, prev_dr, prev_ddr)) => {
                     let h = self.since as f64 * ts;
-                    let ff = |i: usize| if i < 3 { 0.5 * (inp.dr[i] + prev_dr[i]) * h } else { 0.0 };
-                    // (a ramp with no feed-forward faster than the limits is shaped too)
-                    let rate = [lim.speed, lim.speed, lim.climb.max(lim.sink), lim.yaw_rate];
-                    self.take(lim, |i| raw[i] - prev[i] - ff(i), |i| rate[i] * h);
-                    // A jump of the velocity feed-forward (a circle that starts at its speed) is a
-                    // step of the acceleration asked: taken into the offset's velocity, so the
-                    // shaped velocity is continuous.
-                    let dv = |i: usize| inp.dr[i] - prev_dr[i] - 0.5 * (inp.ddr[i] + prev_ddr[i]) * h;
-                    self.take_velocity(dv, lim.accel * h);
+                    self.measured(lim, inp, (raw, prev), (prev_dr, prev_ddr), h);
                 }
             }
             (self.last, self.since) = (Some((raw, inp.dr, inp.ddr)), 0);
@@ -165,27 +220,105 @@ impl Shaper {
         self.xy.step(|_| lim.speed, a, j, ts);
         self.z.step(|dir| if dir[0] > 0.0 { lim.climb } else { lim.sink }, a, j, ts);
         self.psi.step(|_| lim.yaw_rate, a, j, ts);
-        if self.xy.at_rest() && self.z.at_rest() && self.psi.at_rest() {
+        if self.xy.at_rest() && self.z.at_rest() && self.psi.at_rest() && self.ff.is_zero() {
             return *inp;
         }
-        let (xy, z) = (&self.xy, &self.z);
+        let (xy, z, ff) = (&self.xy, &self.z, &self.ff);
         let v3 = |h: &Vector2<f64>, v: f64| Vector3::new(h[0], h[1], v);
         Inputs {
             r: inp.r + v3(&xy.off, z.off[0]),
-            dr: inp.dr + v3(&xy.vel, z.vel[0]),
-            ddr: inp.ddr + v3(&xy.acc, z.acc[0]),
+            dr: (inp.dr - ff.vel) + v3(&xy.vel, z.vel[0]),
+            ddr: (inp.ddr - ff.acc) + v3(&xy.acc, z.acc[0]),
             psi_ref: inp.psi_ref + self.psi.off[0],
             ..*inp
         }
     }
 
-    /// Takes each jump `jump(i)` of (x, y, z, psi) larger than `ref_jump`, or than `moved(i)`
-    /// (what the axis's rate limit moves since the last measurement), into the offset, so that
-    /// the shaped reference does not move.
-    fn take(&mut self, lim: &ShapeLimits, jump: impl Fn(usize) -> f64, moved: impl Fn(usize) -> f64) {
+    /// A fresh measurement `h` after the last: the jumps of the references `raw` since `prev`
+    /// (and of the velocity feed-forward since `prev_dr`, `prev_ddr`) taken into the offset, or,
+    /// where they repeat as a feed-forward its reference does not follow, that feed-forward cut.
+    fn measured(
+        &mut self,
+        lim: &ShapeLimits,
+        inp: &Inputs,
+        (raw, prev): ([f64; 4], [f64; 4]),
+        (prev_dr, prev_ddr): (Vector3<f64>, Vector3<f64>),
+        h: f64,
+    ) {
+        let before = self.ff;
+        // (a ramp with no feed-forward faster than the limits is shaped too)
+        let rate = [lim.speed, lim.speed, lim.climb.max(lim.sink), lim.yaw_rate];
+        let mut jumps = [0.0; 4];
+        for i in 0..4 {
+            let d = raw[i] - prev[i];
+            let ff = if i < 3 { 0.5 * (inp.dr[i] + prev_dr[i]) * h } else { 0.0 };
+            let j = d - ff;
+            let beyond = j.abs() > lim.jump || j.abs() > rate[i] * h;
+            if i < 3 && persists(&mut self.ff.vel_miss[i], -j / h, beyond, d == 0.0) {
+                self.ff.vel[i] = inp.dr[i];
+                self.ff.first.get_or_insert((i as u8, inp.dr[i]));
+                if before.vel[i] == 0.0 {
+                    // (the last measurement's jump was this feed-forward's)
+                    jumps[i] = -self.ff.taken[i];
+                }
+            } else {
+                if i < 3 {
+                    self.ff.vel[i] = 0.0;
+                }
+                jumps[i] = if beyond { j } else { 0.0 };
+            }
+        }
+        self.take(|i| jumps[i]);
+        self.ff.taken = [0, 1, 2].map(|i| if self.ff.vel[i] != 0.0 { 0.0 } else { jumps[i] });
+        // A jump of the velocity flown (a circle that starts at its speed) is a step of the
+        // acceleration asked: taken into the offset's velocity, so the shaped velocity is
+        // continuous. A cut that starts or ends is no jump: it counts over the whole step.
+        let moved = lim.accel * h;
+        let mut dv = [0.0; 3];
+        for i in 0..3 {
+            let dvr = inp.dr[i] - prev_dr[i];
+            let acc = 0.5 * (inp.ddr[i] + prev_ddr[i]) * h;
+            let j = dvr - acc;
+            let beyond = j.abs() > VEL_JUMP || j.abs() > moved;
+            self.ff.acc[i] = if self.ff.vel[i] != 0.0 {
+                // (the velocity not flown, nor is its derivative)
+                self.ff.acc_miss[i] = None;
+                inp.ddr[i]
+            } else if persists(&mut self.ff.acc_miss[i], -j / h, beyond, dvr == 0.0) {
+                self.ff.first.get_or_insert((3 + i as u8, inp.ddr[i]));
+                inp.ddr[i]
+            } else {
+                0.0
+            };
+            let cut = &self.ff;
+            let starts = (before.vel[i] == 0.0 && cut.vel[i] != 0.0) || (before.acc[i] == 0.0 && cut.acc[i] != 0.0);
+            dv[i] = if starts {
+                // (the last measurements' jumps of the velocity were this feed-forward's)
+                -(cut.taken_vel[0][i] + cut.taken_vel[1][i])
+            } else {
+                let pv = if before.vel[i] != 0.0 { before.vel[i] } else { cut.vel[i] };
+                let pa = if before.acc[i] != 0.0 { before.acc[i] } else { cut.acc[i] };
+                let j = (inp.dr[i] - cut.vel[i])
+                    - (prev_dr[i] - pv)
+                    - 0.5 * ((inp.ddr[i] - cut.acc[i]) + (prev_ddr[i] - pa)) * h;
+                if j.abs() > VEL_JUMP || j.abs() > moved {
+                    j
+                } else {
+                    0.0
+                }
+            };
+            let t = &mut self.ff.taken_vel;
+            (t[1][i], t[0][i]) = if starts { (0.0, 0.0) } else { (t[0][i], dv[i]) };
+        }
+        self.take_velocity(|i| dv[i]);
+    }
+
+    /// Takes each jump `jump(i)` of (x, y, z, psi) into the offset (0: none), so that the shaped
+    /// reference does not move.
+    fn take(&mut self, jump: impl Fn(usize) -> f64) {
         for i in 0..4 {
             let j = jump(i);
-            if j.abs() > lim.jump || j.abs() > moved(i) {
+            if j != 0.0 {
                 match i {
                     0 | 1 => self.xy.off[i] -= j,
                     2 => self.z.off[0] -= j,
@@ -195,13 +328,12 @@ impl Shaper {
         }
     }
 
-    /// Takes each jump `dv(i)` of the velocity feed-forward (x, y, z) larger than VEL_JUMP or
-    /// than `moved` (what the acceleration limit changes a velocity by since the last
-    /// measurement) into the offset's velocity.
-    fn take_velocity(&mut self, dv: impl Fn(usize) -> f64, moved: f64) {
+    /// Takes each jump `dv(i)` of the velocity flown (x, y, z) into the offset's velocity (0:
+    /// none).
+    fn take_velocity(&mut self, dv: impl Fn(usize) -> f64) {
         for i in 0..3 {
             let j = dv(i);
-            if j.abs() > VEL_JUMP || j.abs() > moved {
+            if j != 0.0 {
                 match i {
                     0 | 1 => self.xy.vel[i] -= j,
                     _ => self.z.vel[0] -= j,
@@ -213,7 +345,7 @@ impl Shaper {
     pub fn is_finite(&self) -> bool {
         let last =
             self.last.is_none_or(|(r, dr, ddr)| r.iter().chain(dr.iter()).chain(ddr.iter()).all(|x| x.is_finite()));
-        self.xy.is_finite() && self.z.is_finite() && self.psi.is_finite() && last
+        self.xy.is_finite() && self.z.is_finite() && self.psi.is_finite() && last && self.ff.is_finite()
     }
 }
 
@@ -356,6 +488,59 @@ mod tests {
         assert!(sh.shape(&lim, &first, true, ts).r[2].abs() < 1e-6);
         for _ in 0..10 {
             assert_eq!(sh.shape(&lim, &hover(0.0), true, ts), hover(0.0));
+        }
+    }
+
+    #[test]
+    fn a_feed_forward_its_reference_does_not_follow_is_not_flown() {
+        // x_ref_dot = 50 m/s (or z_ref_ddot = 5 m/s2) typed with the reference held, at 1 ms and
+        // 20 ms measurements, then set back to 0: the shaped reference stays where the input is
+        // (it ran away at the feed-forward less the speed limit), and the input passes unchanged
+        // again afterwards.
+        let (lim, ts) = (limits(), 1e-3);
+        for every in [1, 20] {
+            for (var, value) in [(0u8, 50.0), (5u8, 5.0), (1u8, -3.0)] {
+                let mut sh = Shaper::default();
+                let (mut far, mut fast, mut last) = (0.0_f64, 0.0_f64, hover(0.0));
+                for k in 0..16000 {
+                    let mut inp = hover(0.0);
+                    if (1000..10000).contains(&k) {
+                        match var {
+                            0 | 1 => inp.dr[var as usize] = value,
+                            _ => inp.ddr[2] = value,
+                        }
+                    }
+                    let s = sh.shape(&lim, &inp, k % every == 0, ts);
+                    far = far.max((s.r - inp.r).norm());
+                    if k > 1000 + 3 * every {
+                        fast = fast.max(s.dr.norm());
+                    }
+                    last = s;
+                }
+                let case = format!("every {every} ticks, variable {var} = {value}");
+                // (found at the second measurement: over the first it flies, at most the
+                // feed-forward over one step)
+                assert!(far < 0.15 + value.abs() * every as f64 * ts, "{case}: {far} m from the input");
+                // (what is flown is the offset's return, within the limits)
+                assert!(fast <= lim.speed + 1e-9, "{case}: flown at {fast} m/s");
+                assert_eq!(last, hover(0.0), "{case}");
+                assert_eq!(sh.ff.first, Some((var, value)), "{case}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_step_during_a_line_is_not_taken_for_a_feed_forward_it_does_not_follow() {
+        // a line at 3 m/s along x with its feed-forward, a raw step back of 0.5 m at 2 s
+        let (lim, ts) = (limits(), 1e-3);
+        let mut sh = Shaper::default();
+        for k in 0..4000 {
+            let t = k as f64 * ts;
+            let mut inp = hover(3.0 * t - if t >= 2.0 { 0.5 } else { 0.0 });
+            inp.dr[0] = 3.0;
+            inp.pos = inp.r;
+            sh.shape(&lim, &inp, true, ts);
+            assert_eq!(sh.ff, Unfollowed { taken: sh.ff.taken, ..Default::default() }, "t = {t}");
         }
     }
 

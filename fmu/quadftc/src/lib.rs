@@ -853,6 +853,10 @@ pub struct QuadFtc {
     reported: u8,
 }
 
+/// The feed-forward inputs (Plausibility::ff_var) and the references they are derivatives of.
+const FEED_FORWARDS: [&str; 6] = ["x_ref_dot", "y_ref_dot", "z_ref_dot", "x_ref_ddot", "y_ref_ddot", "z_ref_ddot"];
+const REFERENCES: [&str; 6] = ["x_ref", "y_ref", "z_ref", "x_ref_dot", "y_ref_dot", "z_ref_dot"];
+
 /// Warning bits beside the controller's plausibility causes.
 const NO_INPUTS: u8 = 64;
 const LONG_STEP: u8 = 128;
@@ -894,6 +898,15 @@ fn warn_doubts(reported: &mut u8, c: &Controller, io: &Store, h: f64, log: &mut 
             "{f}: p, q, r: at {t} s after the start they are still their start values while the Euler rates \
              changed by {} rad/s: are p, q, r connected? (body_rates_source = euler computes them)",
             Num(p.value[2])
+        ));
+    }
+    if new & plausibility::FEED_FORWARD != 0 {
+        let v = p.ff_var as usize;
+        let (var, of) = (FEED_FORWARDS[v.min(5)], REFERENCES[v.min(5)]);
+        let unit = if v < 3 { "m/s" } else { "m/s2" };
+        log.warning(format_args!(
+            "{f}: {var} = {} {unit}: at {t} s after the start {of} does not move as its feed-forward says, two              measurements in a row: {var} is its derivative, not a command of its own; it is not flown (the              vehicle holds {of})",
+            Num(p.value[3])
         ));
     }
     if new & NO_INPUTS != 0 {
