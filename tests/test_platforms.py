@@ -124,3 +124,23 @@ def test_fmi3_fmus_carry_aarch64_linux_in_a_build_for_all_platforms():
             assert f"binaries/aarch64-linux/{i}.so" in names, f"fmi3/{i}.fmu: {sorted(names)}"
         # FMI 2.0 has no name for aarch64: the FMI 2.0 FMUs carry only x86_64 Linux binaries.
         assert set(libraries(fmu_path(f"{i}.fmu"))) == {f"binaries/linux64/{i}.so"}
+
+
+PE_TIMESTAMP = 315_532_800  # xtask/src/win64.rs: 1980-01-01, the zip entries' time
+
+
+def test_windows_libraries_carry_a_fixed_time_stamp():
+    """mingw's strip stamped each DLL with the time it ran: every rebuild of the same code gave
+    an FMU of other bytes (and a campaign a new build id). The PE header's TimeDateStamp is fixed."""
+    dlls = []
+    for rel in [f"{i}.fmu" for i in IDS] + [f"fmi3/{i}.fmu" for i in IDS]:
+        with zipfile.ZipFile(fmu_path(rel)) as z:
+            dlls += [(rel, n, z.read(n)) for n in z.namelist() if n.endswith(".dll")]
+    if not dlls:
+        pytest.skip("no win64 binaries: built with --platform linux64")
+    for fmu, name, pe in dlls:
+        assert pe[:2] == b"MZ", f"{fmu}: {name} is not a PE file"
+        header, = struct.unpack_from("<I", pe, 0x3C)
+        assert pe[header:header + 4] == b"PE\0\0", f"{fmu}: {name}: no PE header"
+        stamp, = struct.unpack_from("<I", pe, header + 8)
+        assert stamp == PE_TIMESTAMP, f"{fmu}: {name} is stamped {stamp}"

@@ -24,6 +24,9 @@ pub const TARGET: &str = "x86_64-pc-windows-gnu";
 const MINGW_GCC: &str = "x86_64-w64-mingw32-gcc";
 const MINGW_STRIP: &str = "x86_64-w64-mingw32-strip";
 const MINGW_PKG: &str = "gcc-mingw-w64-x86-64";
+/// The time stamp of the FMUs' DLLs (TimeDateStamp of the PE header): 1980-01-01 00:00 UTC, the
+/// time of the FMUs' zip entries; SOURCE_DATE_EPOCH, if set, is taken instead.
+pub const PE_TIMESTAMP: u32 = 315_532_800;
 const WINE_PKG: &str = "wine64";
 /// fmi-sys's bindgen for the windows-gnu target: without clang's own resource directory, libclang
 /// takes mingw's mm_malloc.h, which it cannot parse.
@@ -239,7 +242,14 @@ pub fn stripped(src: &Path, dir: &Path) -> R<PathBuf> {
     let dst = dir.join(name);
     let pe = src.extension().is_some_and(|e| e == "dll" || e == "exe");
     let (strip, how) = if pe { (MINGW_STRIP, "--strip-all") } else { ("strip", "--strip-unneeded") };
-    run(Command::new(strip).arg(how).arg("-o").arg(&dst).arg(src))?;
+    let mut cmd = Command::new(strip);
+    if pe && std::env::var_os("SOURCE_DATE_EPOCH").is_none() {
+        // mingw's strip stamps the PE header with the time it runs: every rebuild of the same
+        // code gave a DLL (and an FMU) of other bytes. Stamped with the zip entries' fixed time
+        // instead, a rebuild gives the same FMU.
+        cmd.env("SOURCE_DATE_EPOCH", PE_TIMESTAMP.to_string());
+    }
+    run(cmd.arg(how).arg("-o").arg(&dst).arg(src))?;
     Ok(dst)
 }
 
