@@ -141,10 +141,8 @@ fn experiments(c: Common) {
         die(&format!("no experiment matches {names:?}; --list shows them"));
     }
     std::fs::create_dir_all(&out).unwrap_or_else(|e| die(&format!("{}: {e}", out.display())));
-    say(
-        "| experiment | detected | detection | switch | alt. drop | recovery (5 cm) | horiz. RMS after fault | \
-        final yaw rate | outcome |",
-    );
+    say("| experiment | detected | detection | switch | alt. drop | recovery (5 cm) | horiz. RMS after fault | \
+        final yaw rate | outcome |");
     say("|---|---|---|---|---|---|---|---|---|");
     let mut failed = false;
     for (i, mut s) in chosen.into_iter().enumerate() {
