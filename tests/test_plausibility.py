@@ -105,14 +105,17 @@ def test_a_communication_step_beyond_the_tested_range():
                                                   ("z_ref_ddot", 5.0, "m/s2", "z_ref_dot", 1e-3)])
 def test_a_feed_forward_its_reference_does_not_follow(name, value, unit, of, h):
     # typed as if it were a command of its own, the reference held: the vehicle ran away (x_ref_dot
-    # = 50 m/s flew it 800 m in 30 s, z_ref_ddot = 5 m/s2 climbed it to 1270 m); now it is not
-    # flown, with one warning, and the vehicle holds its reference
+    # = 50 m/s flew it 800 m in 30 s, z_ref_ddot = 5 m/s2 climbed it to 1270 m); now, after 0.25 s,
+    # it is not flown, with one warning, and the vehicle comes back to its reference
     ext = {}
     warnings, failed, z = fly(6.0, h=h, refs=lambda t: {"z_ref": 1.0} | ({name: value} if t >= 1.0 else {}),
                               extent=ext)
-    w = one(warnings, f"{name} = {value:g} {unit}", f"{of} does not move as its feed-forward says", "not flown")
+    w = one(warnings, f"{name} = {value:g} {unit}", f"{of} has not moved for 0.25 s", "not flown")
+    assert "  " not in w, w
     assert "fmi2DoStep" in w or "fmi2GetReal" in w, w
-    assert failed == 0 and max(ext.values()) < 0.3, (ext, warnings)
+    assert f"(the vehicle holds {name[0]}_ref)" in w, w
+    # (flown for 0.25 s, as a generator's held outputs need; then the vehicle comes back)
+    assert failed == 0 and max(ext.values()) < 0.5, (ext, warnings)
 
 
 def test_f_max_below_hover_thrust_is_an_error_at_initialization():

@@ -19,11 +19,12 @@
 //! (a velocity typed while the position stays, an acceleration while the velocity stays) would
 //! otherwise be taken, measurement after measurement, as a jump of the reference, and the
 //! shaped reference would run away at the feed-forward less the speed limit (x_ref_dot = 50 m/s
-//! with x_ref held flew 800 m in 30 s). Where two measurements in a row show the feed-forward
-//! claiming motion beyond the limits while its reference stays exactly where it was, alike (a
-//! step shows once), that feed-forward is not flown ([`Unfollowed`]): the vehicle holds the
-//! position. A reference that moves is left to the offset as before (a raw ramp against a line
-//! is a manoeuvre: the campaigns fly those).
+//! with x_ref held flew 800 m in 30 s). Where the feed-forward claims motion beyond the limits
+//! while its reference stays exactly where it was, alike, for FF_HOLD (longer than a trajectory
+//! generator holds its outputs between its own samples; a step shows once), that feed-forward
+//! is not flown ([`Unfollowed`]): the vehicle comes back and holds the position. A reference
+//! that moves is left to the offset as before (a raw ramp against a line is a manoeuvre: the
+//! campaigns fly those).
 
 use nalgebra::{SVector, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
@@ -127,16 +128,11 @@ pub struct Unfollowed {
     pub vel: Vector3<f64>,
     pub acc: Vector3<f64>,
     /// the mismatch of the last fresh measurement [m/s, m/s2], if it was beyond the limits with
-    /// the reference held
+    /// the reference held, and how long it has been so, alike [s]
     pub vel_miss: [Option<f64>; 3],
     pub acc_miss: [Option<f64>; 3],
-    /// the jump of each reference taken into the offset at the last fresh measurement (undone
-    /// where it proves to be the first of a feed-forward its reference does not follow)
-    pub taken: [f64; 3],
-    /// the jumps of the velocity feed-forward taken into the offset's velocity at the last two
-    /// fresh measurements (a feed-forward that arrives as a jump is found unfollowed one or
-    /// two measurements later)
-    pub taken_vel: [[f64; 3]; 2],
+    pub vel_held: [f64; 3],
+    pub acc_held: [f64; 3],
     /// the first feed-forward of the run found unfollowed: (0..5 for x_ref_dot .. z_ref_dot,
     /// x_ref_ddot .. z_ref_ddot; its value)
     pub first: Option<(u8, f64)>,
@@ -149,26 +145,32 @@ impl Unfollowed {
 
     fn is_finite(&self) -> bool {
         let misses = self.vel_miss.iter().chain(self.acc_miss.iter()).flatten();
-        self.vel
-            .iter()
-            .chain(self.acc.iter())
-            .chain(misses)
-            .chain(self.taken.iter())
-            .chain(self.taken_vel.iter().flatten())
-            .all(|x| x.is_finite())
+        let held = self.vel_held.iter().chain(self.acc_held.iter());
+        self.vel.iter().chain(self.acc.iter()).chain(misses).chain(held).all(|x| x.is_finite())
             && self.first.is_none_or(|(v, x)| v < 6 && x.is_finite())
     }
 }
 
-/// Whether a mismatch `miss` between a feed-forward and its reference, `beyond` the limits and
-/// `overstated` (the reference did not move at all), repeats the last
-/// measurement's alike (same sign, within half its size): a feed-forward its reference does not
-/// follow, not a step of the reference (which shows once). Records this one for the next.
-fn persists(last: &mut Option<f64>, miss: f64, beyond: bool, overstated: bool) -> bool {
-    let counts = beyond && overstated;
+/// How long a reference must stay exactly where it is while its feed-forward claims motion
+/// before the feed-forward is not flown [s]: longer than a trajectory generator holds its
+/// outputs between its own samples (at 4 Hz and faster), whose feed-forward is right.
+pub const FF_HOLD: f64 = 0.25;
+
+/// Whether a mismatch `miss` between a feed-forward and its reference, `beyond` the limits with
+/// the reference `held` (it did not move at all over the `h` since the last measurement), has
+/// stood alike (same sign, within half its size) for FF_HOLD: a feed-forward its reference does
+/// not follow, not a step of the reference (which shows once) nor a reference held between a
+/// generator's samples. `last` and `time` carry the mismatch and its duration.
+fn persists(last: &mut Option<f64>, time: &mut f64, miss: f64, beyond: bool, held: bool, h: f64) -> bool {
+    let counts = beyond && held;
     let alike = last.is_some_and(|m| m * miss > 0.0 && (m - miss).abs() <= 0.5 * m.abs().max(miss.abs()));
+    *time = match (counts, alike) {
+        (true, true) => *time + h,
+        (true, false) => h,
+        (false, _) => 0.0,
+    };
     *last = counts.then_some(miss);
-    counts && alike
+    counts && *time >= FF_HOLD
 }
 
 /// The shaper's state (part of the controller state).
@@ -254,61 +256,43 @@ impl Shaper {
             let ff = if i < 3 { 0.5 * (inp.dr[i] + prev_dr[i]) * h } else { 0.0 };
             let j = d - ff;
             let beyond = j.abs() > lim.jump || j.abs() > rate[i] * h;
-            if i < 3 && persists(&mut self.ff.vel_miss[i], -j / h, beyond, d == 0.0) {
-                self.ff.vel[i] = inp.dr[i];
-                self.ff.first.get_or_insert((i as u8, inp.dr[i]));
-                if before.vel[i] == 0.0 {
-                    // (the last measurement's jump was this feed-forward's)
-                    jumps[i] = -self.ff.taken[i];
-                }
+            let f = &mut self.ff;
+            if i < 3 && persists(&mut f.vel_miss[i], &mut f.vel_held[i], -j / h, beyond, d == 0.0, h) {
+                f.vel[i] = inp.dr[i];
+                f.first.get_or_insert((i as u8, inp.dr[i]));
             } else {
                 if i < 3 {
-                    self.ff.vel[i] = 0.0;
+                    f.vel[i] = 0.0;
                 }
                 jumps[i] = if beyond { j } else { 0.0 };
             }
         }
         self.take(|i| jumps[i]);
-        self.ff.taken = [0, 1, 2].map(|i| if self.ff.vel[i] != 0.0 { 0.0 } else { jumps[i] });
-        // A jump of the velocity flown (a circle that starts at its speed) is a step of the
-        // acceleration asked: taken into the offset's velocity, so the shaped velocity is
-        // continuous. A cut that starts or ends is no jump: it counts over the whole step.
+        // A jump of the velocity flown (a circle that starts at its speed, a feed-forward cut
+        // or flown again) is a step of the acceleration asked: taken into the offset's
+        // velocity, so the shaped velocity is continuous.
         let moved = lim.accel * h;
         let mut dv = [0.0; 3];
         for i in 0..3 {
             let dvr = inp.dr[i] - prev_dr[i];
-            let acc = 0.5 * (inp.ddr[i] + prev_ddr[i]) * h;
-            let j = dvr - acc;
+            let j = dvr - 0.5 * (inp.ddr[i] + prev_ddr[i]) * h;
             let beyond = j.abs() > VEL_JUMP || j.abs() > moved;
-            self.ff.acc[i] = if self.ff.vel[i] != 0.0 {
+            let f = &mut self.ff;
+            f.acc[i] = if f.vel[i] != 0.0 {
                 // (the velocity not flown, nor is its derivative)
-                self.ff.acc_miss[i] = None;
+                (f.acc_miss[i], f.acc_held[i]) = (None, 0.0);
                 inp.ddr[i]
-            } else if persists(&mut self.ff.acc_miss[i], -j / h, beyond, dvr == 0.0) {
-                self.ff.first.get_or_insert((3 + i as u8, inp.ddr[i]));
+            } else if persists(&mut f.acc_miss[i], &mut f.acc_held[i], -j / h, beyond, dvr == 0.0, h) {
+                f.first.get_or_insert((3 + i as u8, inp.ddr[i]));
                 inp.ddr[i]
             } else {
                 0.0
             };
-            let cut = &self.ff;
-            let starts = (before.vel[i] == 0.0 && cut.vel[i] != 0.0) || (before.acc[i] == 0.0 && cut.acc[i] != 0.0);
-            dv[i] = if starts {
-                // (the last measurements' jumps of the velocity were this feed-forward's)
-                -(cut.taken_vel[0][i] + cut.taken_vel[1][i])
-            } else {
-                let pv = if before.vel[i] != 0.0 { before.vel[i] } else { cut.vel[i] };
-                let pa = if before.acc[i] != 0.0 { before.acc[i] } else { cut.acc[i] };
-                let j = (inp.dr[i] - cut.vel[i])
-                    - (prev_dr[i] - pv)
-                    - 0.5 * ((inp.ddr[i] - cut.acc[i]) + (prev_ddr[i] - pa)) * h;
-                if j.abs() > VEL_JUMP || j.abs() > moved {
-                    j
-                } else {
-                    0.0
-                }
-            };
-            let t = &mut self.ff.taken_vel;
-            (t[1][i], t[0][i]) = if starts { (0.0, 0.0) } else { (t[0][i], dv[i]) };
+            let (cut, was) = (&self.ff, &before);
+            let j = (inp.dr[i] - cut.vel[i])
+                - (prev_dr[i] - was.vel[i])
+                - 0.5 * ((inp.ddr[i] - cut.acc[i]) + (prev_ddr[i] - was.acc[i])) * h;
+            dv[i] = if j.abs() > VEL_JUMP || j.abs() > moved { j } else { 0.0 };
         }
         self.take_velocity(|i| dv[i]);
     }
@@ -518,14 +502,42 @@ mod tests {
                     last = s;
                 }
                 let case = format!("every {every} ticks, variable {var} = {value}");
-                // (found at the second measurement: over the first it flies, at most the
-                // feed-forward over one step)
-                assert!(far < 0.15 + value.abs() * every as f64 * ts, "{case}: {far} m from the input");
+                // (found after FF_HOLD: until then it is flown, as a generator's held outputs
+                // need, within the limits; then the offset brings the vehicle back: 0.22 m at
+                // x_ref_dot = 50 m/s, 0.38 m at z_ref_ddot = 5 m/s2)
+                assert!(far < 0.5, "{case}: {far} m from the input");
                 // (what is flown is the offset's return, within the limits)
                 assert!(fast <= lim.speed + 1e-9, "{case}: flown at {fast} m/s");
                 assert_eq!(last, hover(0.0), "{case}");
                 assert_eq!(sh.ff.first, Some((var, value)), "{case}");
             }
+        }
+    }
+
+    #[test]
+    fn a_line_whose_generator_holds_its_outputs_is_flown_as_before() {
+        // a line at 8 m/s from a generator that updates x_ref and x_ref_dot every 10 ms (or
+        // 200 ms), measured every 1 ms: between its samples the reference stays where it was
+        // while its feed-forward says 8 m/s; shorter than FF_HOLD, that is a reference to
+        // extrapolate, not a feed-forward to drop
+        let (lim, ts) = (limits(), 1e-3);
+        for every in [10, 200] {
+            let mut sh = Shaper::default();
+            let (mut inp, mut worst) = (hover(0.0), 0.0_f64);
+            for k in 0..3000 {
+                if k % every == 0 {
+                    inp.r[0] = 8.0 * k as f64 * ts;
+                    inp.dr[0] = 8.0;
+                }
+                inp.pos[0] = 8.0 * k as f64 * ts;
+                let s = sh.shape(&lim, &inp, true, ts);
+                assert_eq!(sh.ff.vel, Vector3::zeros(), "every {every}: tick {k}");
+                worst = worst.max((s.r[0] - 8.0 * k as f64 * ts).abs());
+            }
+            assert_eq!(sh.ff.first, None);
+            // (at 100 Hz the shaped line stays within 4 cm of the line; at 5 Hz the held steps
+            // are jumps the offset takes, as they always were: within 1.3 m)
+            assert!(worst < if every == 10 { 0.04 } else { 1.3 }, "every {every}: {worst} m off the line");
         }
     }
 
@@ -540,7 +552,7 @@ mod tests {
             inp.dr[0] = 3.0;
             inp.pos = inp.r;
             sh.shape(&lim, &inp, true, ts);
-            assert_eq!(sh.ff, Unfollowed { taken: sh.ff.taken, ..Default::default() }, "t = {t}");
+            assert_eq!(sh.ff, Unfollowed::default(), "t = {t}");
         }
     }
 

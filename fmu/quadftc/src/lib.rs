@@ -905,8 +905,12 @@ fn warn_doubts(reported: &mut u8, c: &Controller, io: &Store, h: f64, log: &mut 
         let (var, of) = (FEED_FORWARDS[v.min(5)], REFERENCES[v.min(5)]);
         let unit = if v < 3 { "m/s" } else { "m/s2" };
         log.warning(format_args!(
-            "{f}: {var} = {} {unit}: at {t} s after the start {of} does not move as its feed-forward says, two              measurements in a row: {var} is its derivative, not a command of its own; it is not flown (the              vehicle holds {of})",
-            Num(p.value[3])
+            "{f}: {var} = {} {unit}: at {t} s after the start {of} has not moved for {} s while its feed-forward \
+             says it moves: {var} is its derivative, not a command of its own; it is not flown (the vehicle \
+             holds {})",
+            Num(p.value[3]),
+            Num(quad_control::control::shape::FF_HOLD),
+            REFERENCES[v.min(5) % 3]
         ));
     }
     if new & NO_INPUTS != 0 {
