@@ -46,6 +46,13 @@ fn bench_tick(cr: &mut Criterion) {
         let (mut c, gains, inp) = controller(mode, failed);
         g.bench_function(name, |b| b.iter(|| black_box(c.tick(black_box(&gains), black_box(&inp), Sample::Held))));
     }
+    // The tick an FMU runs at 1 ms steps: each with a fresh measurement (the observer's and the
+    // step residuals' corrections, the plausibility checks, the shaper's jump checks), where the
+    // ticks above hold the last one.
+    let (mut c, gains, inp) = controller(2, None);
+    g.bench_function("healthy_fresh", |b| {
+        b.iter(|| black_box(c.tick(black_box(&gains), black_box(&inp), Sample::Answered)))
+    });
     // The first tick of the spin mode at a thrust margin of 1.06 with a 35 ms lag told: the
     // transition is planned (control::plan: eight candidates flown 0.8 s ahead, four of the
     // untilted law and four of the tilted spin it may enter). Each iteration
