@@ -6,6 +6,7 @@ it) keep this around a minute."""
 import csv
 import json
 import math
+import os
 import shutil
 import signal
 import socket
@@ -231,3 +232,30 @@ def test_wilson_interval():
     assert p == 0.95 and 0.888 < lo < 0.889 and 0.978 < hi < 0.979  # the textbook interval [0.888, 0.978]
     assert all(math.isnan(x) for x in wilson(0, 0))
     assert CASE_FIELDS[0] == "id"
+
+
+def test_payload_folders_are_shared_and_stale_ones_removed(tmp_path, monkeypatch):
+    # each build's FMUs and driver (about 33 MB) went to the temporary directory and stayed there
+    from quadftc_sim import campaign
+
+    monkeypatch.setattr(campaign.tempfile, "tempdir", str(tmp_path))
+    monkeypatch.setattr(campaign, "_FILES", {})
+    old = time.time() - 2 * campaign.STALE_AFTER
+    stale, half, recent = (tmp_path / n for n in ("quadftc-campaign-0123", "quadftc-campaign-4567-x", "quadftc-campaign-89ab"))
+    for d in (stale, half, recent):
+        d.mkdir()
+    (stale / ".complete").write_text("")
+    (recent / ".complete").write_text("")
+    os.utime(stale / ".complete", (old, old))
+    os.utime(half, (old, old))
+    other = tmp_path / "someone-else"
+    other.mkdir()
+    os.utime(other, (old, old))
+    d = campaign._materialise({"catalog.toml": b"x = 1\n"})
+    assert (d / "catalog.toml").read_bytes() == b"x = 1\n" and (d / ".complete").exists()
+    assert not stale.exists() and not half.exists(), "stale payload folders are removed"
+    assert recent.exists() and other.exists(), "a folder in use, or not the campaign's, stays"
+    # the same payload again: the same folder, its use recorded
+    os.utime(d / ".complete", (old, old))
+    assert campaign._materialise({"catalog.toml": b"x = 1\n"}) == d
+    assert time.time() - (d / ".complete").stat().st_mtime < 60

@@ -354,6 +354,12 @@ _FILES: dict[str, Path] = {}
 _DRIVER: dict[Path, subprocess.Popen] = {}
 
 
+# A payload's folder not used for this long is removed when another is written: every task
+# touches its folder, so no campaign still running has one this old (a build's FMUs and driver
+# are about 33 MB; each rebuild left one more).
+STALE_AFTER = 86400.0  # s
+
+
 def _materialise(payload: dict[str, bytes]) -> Path:
     """Writes the files a task brought (FMUs, catalogue, driver) into one folder per payload on
     this machine, shared by its worker processes: named after the payload's hash, written under a
@@ -361,6 +367,11 @@ def _materialise(payload: dict[str, bytes]) -> Path:
     same FMUs) reuse it instead of leaving a copy per process in the temporary directory."""
     key = hashlib.sha256(b"".join(n.encode() + hashlib.sha256(d).digest() for n, d in sorted(payload.items())))
     key = key.hexdigest()[:16]
+    if key in _FILES:
+        try:
+            os.utime(_FILES[key] / ".complete")
+        except OSError:  # removed by someone else: written again below
+            del _FILES[key]
     if key not in _FILES:
         d = Path(tempfile.gettempdir()) / f"quadftc-campaign-{key}"
         if not (d / ".complete").exists():
@@ -374,8 +385,26 @@ def _materialise(payload: dict[str, bytes]) -> Path:
                 tmp.rename(d)
             except OSError:  # another process of this machine got there first: use its copy
                 shutil.rmtree(tmp, ignore_errors=True)
+        else:
+            os.utime(d / ".complete")
         _FILES[key] = d
+        _prune(d)
     return _FILES[key]
+
+
+def _prune(keep: Path) -> None:
+    """Removes the payload folders (and half-written ones) of this machine's temporary directory
+    that no task has used for STALE_AFTER."""
+    now = time.time()
+    for d in keep.parent.glob("quadftc-campaign-*"):
+        if d == keep or not d.is_dir():
+            continue
+        try:
+            used = (d / ".complete").stat().st_mtime if (d / ".complete").exists() else d.stat().st_mtime
+        except OSError:
+            continue
+        if now - used > STALE_AFTER:
+            shutil.rmtree(d, ignore_errors=True)
 
 
 def _driver(d: Path) -> subprocess.Popen:
