@@ -118,6 +118,17 @@ def test_a_feed_forward_its_reference_does_not_follow(name, value, unit, of, h):
     assert failed == 0 and max(ext.values()) < 0.5, (ext, warnings)
 
 
+@pytest.mark.parametrize("name,axis,most", [("z_ref_ddot", "z", 5.0), ("x_ref_ddot", "x", 10.0)])
+def test_an_acceleration_beyond_the_rotors_reach_typed_alone(name, axis, most):
+    # 10 g typed with the reference held: flown for 0.25 s at the most the rotors give, then not
+    # at all (z_ref_ddot = 100 climbed 160 m before it came back, when it was flown as typed)
+    ext = {}
+    warnings, failed, z = fly(12.0, refs=lambda t: {"z_ref": 1.0} | ({name: 100.0} if t >= 1.0 else {}), extent=ext)
+    one(warnings, f"{name} = 100 m/s2", "not flown")
+    assert failed == 0 and ext[axis] < most, (ext, warnings)
+    assert abs(z - 1.0) < 0.05, z
+
+
 def test_f_max_below_hover_thrust_is_an_error_at_initialization():
     c = Slave(fmu_path("quadftc"))
     try:

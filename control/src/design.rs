@@ -8,8 +8,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::allocation::Allocation;
 use crate::config::{Config, LAG_DOUBT};
-use crate::control::plan;
 use crate::control::spin::{self, Schedule};
+use crate::control::{plan, Reach};
 use crate::fdi::ObserverGains;
 use crate::supervisor::{FtcMode, SPIN_EXTRA_MARGIN, SPIN_EXTRA_SHARE};
 
@@ -75,6 +75,8 @@ pub struct Design {
     pub spin: Vec<Schedule>,
     pub lags: LagFactors,
     pub regime: Regime,
+    /// the accelerations a feed-forward is flown within (control::shape)
+    pub reach: Reach,
 }
 
 impl Design {
@@ -111,7 +113,8 @@ impl Design {
         } else {
             Vec::new()
         };
-        Ok(Design { alloc, obs_gains, spin, lags: LagFactors::new(cfg), regime: Regime::new(cfg) })
+        let reach = if cfg.thrust_limits { Reach::of(cfg.f_max, v.m, v.g) } else { Reach::UNBOUNDED };
+        Ok(Design { alloc, obs_gains, spin, lags: LagFactors::new(cfg), regime: Regime::new(cfg), reach })
     }
 
     /// The thrust the failed rotor at effectiveness `eta` and its opposite each give in the spin

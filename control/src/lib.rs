@@ -227,7 +227,7 @@ impl Controller {
         let fresh = how != Sample::Held;
         let inp = &measured(cfg, inp);
         // The references as flown: raw jumps shaped to what the vehicle can follow.
-        let shaped = if cfg.shape_references { s.shaper.shape(&g.shape, inp, fresh, cfg.ts) } else { *inp };
+        let shaped = if cfg.shape_references { s.shaper.shape(&g.shape, &d.reach, inp, fresh, cfg.ts) } else { *inp };
         if let Some((var, value)) = s.shaper.ff.first {
             s.plausibility.feed_forward(var, value);
         }

@@ -14,7 +14,7 @@ pub mod spin;
 pub use asmc::{Asmc, AsmcGains};
 pub use filter::SecondOrderFilter;
 pub use position::{PositionGains, PositionPid};
-pub use shape::{ShapeLimits, Shaper};
+pub use shape::{Reach, ShapeLimits, Shaper};
 
 /// The angle in [-pi, pi).
 pub fn wrap_pi(a: f64) -> f64 {

@@ -121,6 +121,37 @@ fn clamp_norm<const N: usize>(v: SVector<f64, N>, max: f64) -> SVector<f64, N> {
     }
 }
 
+/// The accelerations the rotors can give the vehicle, per axis (x, y, z) [m/s2]: at most the
+/// four rotors' F_max over the mass along any axis, and vertically from free fall (no thrust) to
+/// that less g. An acceleration feed-forward beyond them cannot be flown, and is flown at them:
+/// integrated into the shaped velocity at 10 g for FF_HOLD, a `z_ref_ddot = 100` typed alone left
+/// a shaped climb at 25 m/s that braked over 160 m; at the bound the vehicle's own reach is the
+/// most it climbs (docs/equations.md, "Reference shaping").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reach {
+    pub lo: Vector3<f64>,
+    pub hi: Vector3<f64>,
+}
+
+impl Reach {
+    /// Without thrust limits (the paper's idealisation) nothing is out of reach.
+    pub const UNBOUNDED: Reach = Reach {
+        lo: Vector3::new(f64::NEG_INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY),
+        hi: Vector3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY),
+    };
+
+    /// Four rotors of `f_max` each on a vehicle of mass `m` in gravity `g`.
+    pub fn of(f_max: f64, m: f64, g: f64) -> Reach {
+        let a = 4.0 * f_max / m;
+        Reach { lo: Vector3::new(-a, -a, -g), hi: Vector3::new(a, a, a - g) }
+    }
+
+    fn clamp(&self, ddr: &Vector3<f64>) -> Vector3<f64> {
+        // (a NaN passes as it came: the FMU refuses it before the shaper)
+        Vector3::from_fn(|i, _| if ddr[i] < self.lo[i] { self.lo[i] } else { ddr[i].min(self.hi[i]) })
+    }
+}
+
 /// Feed-forward its reference does not follow, per axis (x, y, z).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Unfollowed {
@@ -192,8 +223,12 @@ pub struct Shaper {
 
 impl Shaper {
     /// The inputs with the shaped references, after a tick of length `ts` (`fresh`: the inputs
-    /// are a new measurement; between two the master holds them).
-    pub fn shape(&mut self, lim: &ShapeLimits, inp: &Inputs, fresh: bool, ts: f64) -> Inputs {
+    /// are a new measurement; between two the master holds them). `reach`: the accelerations an
+    /// acceleration feed-forward is flown within.
+    pub fn shape(&mut self, lim: &ShapeLimits, reach: &Reach, typed: &Inputs, fresh: bool, ts: f64) -> Inputs {
+        let ddr = reach.clamp(&typed.ddr);
+        let within = Inputs { ddr, ..*typed };
+        let inp = if ddr == typed.ddr { typed } else { &within };
         self.since = self.since.saturating_add(1);
         if fresh {
             let raw = [inp.r[0], inp.r[1], inp.r[2], inp.psi_ref];
@@ -213,7 +248,7 @@ impl Shaper {
                 }
                 Some((prev, prev_dr, prev_ddr)) => {
                     let h = self.since as f64 * ts;
-                    self.measured(lim, inp, (raw, prev), (prev_dr, prev_ddr), h);
+                    self.measured(lim, inp, &typed.ddr, (raw, prev), (prev_dr, prev_ddr), h);
                 }
             }
             (self.last, self.since) = (Some((raw, inp.dr, inp.ddr)), 0);
@@ -243,6 +278,7 @@ impl Shaper {
         &mut self,
         lim: &ShapeLimits,
         inp: &Inputs,
+        typed_ddr: &Vector3<f64>,
         (raw, prev): ([f64; 4], [f64; 4]),
         (prev_dr, prev_ddr): (Vector3<f64>, Vector3<f64>),
         h: f64,
@@ -283,7 +319,7 @@ impl Shaper {
                 (f.acc_miss[i], f.acc_held[i]) = (None, 0.0);
                 inp.ddr[i]
             } else if persists(&mut f.acc_miss[i], &mut f.acc_held[i], -j / h, beyond, dvr == 0.0, h) {
-                f.first.get_or_insert((3 + i as u8, inp.ddr[i]));
+                f.first.get_or_insert((3 + i as u8, typed_ddr[i]));
                 inp.ddr[i]
             } else {
                 0.0
@@ -357,8 +393,10 @@ mod tests {
             let mut inp = hover(0.0);
             inp.r = Vector3::new((w * t).sin(), 1.0 - (w * t).cos(), 1.0 + 0.04 * (t / ts).floor() * ts);
             inp.dr = Vector3::new(w * (w * t).cos(), w * (w * t).sin(), 0.04);
+            inp.ddr = Vector3::new(-w * w * (w * t).sin(), w * w * (w * t).cos(), 0.0);
             inp.pos = inp.r;
-            assert_eq!(sh.shape(&lim, &inp, true, ts), inp, "t = {t}");
+            // (the paper's vehicle at 2.5 x hover: the circle's 1.6 m/s2 is well within reach)
+            assert_eq!(sh.shape(&lim, &Reach::of(3.98, 0.65, 9.81), &inp, true, ts), inp, "t = {t}");
         }
     }
 
@@ -373,7 +411,7 @@ mod tests {
                 inp.dr[0] = 3.0;
                 inp.pos = inp.r;
             }
-            assert_eq!(sh.shape(&lim, &inp, k % 20 == 0, ts), inp, "tick {k}");
+            assert_eq!(sh.shape(&lim, &Reach::UNBOUNDED, &inp, k % 20 == 0, ts), inp, "tick {k}");
         }
     }
 
@@ -381,11 +419,11 @@ mod tests {
     fn a_step_is_flown_within_the_limits_without_overshoot() {
         let (lim, ts) = (limits(), 1e-3);
         let mut sh = Shaper::default();
-        sh.shape(&lim, &hover(0.0), true, ts);
+        sh.shape(&lim, &Reach::UNBOUNDED, &hover(0.0), true, ts);
         let (mut prev_a, mut peak_v, mut peak_a, mut last_x) = (0.0_f64, 0.0_f64, 0.0_f64, 0.0);
         let mut done = None;
         for k in 1..6000 {
-            let s = sh.shape(&lim, &hover(1.0), true, ts);
+            let s = sh.shape(&lim, &Reach::UNBOUNDED, &hover(1.0), true, ts);
             // continuous: never more than the speed limit times a tick
             assert!((s.r[0] - last_x).abs() <= lim.speed * ts + 1e-9, "tick {k}: {} -> {}", last_x, s.r[0]);
             assert!(s.r[0] <= 1.0 + 1e-6, "overshoot at tick {k}: {}", s.r[0]);
@@ -410,11 +448,11 @@ mod tests {
         let mut sh = Shaper::default();
         let mut inp = hover(1.0);
         inp.psi_ref = 1.5;
-        let s = sh.shape(&lim, &inp, true, ts);
+        let s = sh.shape(&lim, &Reach::UNBOUNDED, &inp, true, ts);
         assert!(s.r[0].abs() < 1e-6 && s.psi_ref.abs() < 1e-6, "{} {}", s.r[0], s.psi_ref);
         // a small error is the position law's, not the shaper's
         let mut sh = Shaper::default();
-        assert_eq!(sh.shape(&lim, &hover(0.03), true, ts), hover(0.03));
+        assert_eq!(sh.shape(&lim, &Reach::UNBOUNDED, &hover(0.03), true, ts), hover(0.03));
     }
 
     #[test]
@@ -427,7 +465,7 @@ mod tests {
             for k in 0..6000 {
                 let mut inp = hover(0.0);
                 inp.psi_ref = (rate * k as f64 * ts).min(2.0);
-                last = sh.shape(&lim, &inp, true, ts);
+                last = sh.shape(&lim, &Reach::UNBOUNDED, &inp, true, ts);
                 differ += usize::from(last != inp);
                 assert!(sh.psi.vel[0] <= lim.yaw_rate + 1e-9, "rate {}", sh.psi.vel[0]);
             }
@@ -452,7 +490,7 @@ mod tests {
                 inp.dr[0] = 0.5 * w * (w * tau).cos();
                 inp.ddr[0] = -0.5 * w * w * (w * tau).sin();
             }
-            let s = sh.shape(&lim, &inp, true, ts);
+            let s = sh.shape(&lim, &Reach::UNBOUNDED, &inp, true, ts);
             assert!((s.dr[0] - prev_v).abs() <= lim.accel * ts + 1e-6, "tick {k}: {} -> {}", prev_v, s.dr[0]);
             prev_v = s.dr[0];
             shaped += usize::from(s != inp);
@@ -469,9 +507,9 @@ mod tests {
         let mut sh = Shaper::default();
         let mut first = hover(0.0);
         first.pos[2] = 0.0;
-        assert!(sh.shape(&lim, &first, true, ts).r[2].abs() < 1e-6);
+        assert!(sh.shape(&lim, &Reach::UNBOUNDED, &first, true, ts).r[2].abs() < 1e-6);
         for _ in 0..10 {
-            assert_eq!(sh.shape(&lim, &hover(0.0), true, ts), hover(0.0));
+            assert_eq!(sh.shape(&lim, &Reach::UNBOUNDED, &hover(0.0), true, ts), hover(0.0));
         }
     }
 
@@ -494,7 +532,7 @@ mod tests {
                             _ => inp.ddr[2] = value,
                         }
                     }
-                    let s = sh.shape(&lim, &inp, k % every == 0, ts);
+                    let s = sh.shape(&lim, &Reach::UNBOUNDED, &inp, k % every == 0, ts);
                     far = far.max((s.r - inp.r).norm());
                     if k > 1000 + 3 * every {
                         fast = fast.max(s.dr.norm());
@@ -515,6 +553,37 @@ mod tests {
     }
 
     #[test]
+    fn an_acceleration_feed_forward_beyond_the_rotors_reach_is_flown_at_it() {
+        // z_ref_ddot = 100 m/s2 (or x_ref_ddot = -100) typed alone, on the paper's vehicle at
+        // 2.5 x hover (up to 14.7 m/s2 up, 24.5 across): flown at the reach until found
+        // unfollowed, it leaves a shaped motion of at most the reach times FF_HOLD that a brake
+        // at the acceleration limit ends within 10 m (3.4 m up, 9.3 m across; flown at 100 m/s2
+        // for FF_HOLD, the shaped climb reached 25 m/s and braked over 160 m); the variable is
+        // reported with the value typed.
+        let (lim, ts, reach) = (limits(), 1e-3, Reach::of(3.98, 0.65, 9.81));
+        for (var, axis, value) in [(5u8, 2, 100.0), (3u8, 0, -100.0)] {
+            let mut sh = Shaper::default();
+            let (mut far, mut fast) = (0.0_f64, 0.0_f64);
+            for k in 0..16000 {
+                let mut inp = hover(0.0);
+                if (1000..10000).contains(&k) {
+                    inp.ddr[axis] = value;
+                }
+                let s = sh.shape(&lim, &reach, &inp, true, ts);
+                assert!(s.ddr[axis] <= reach.hi[axis] + lim.accel + 1e-9, "tick {k}: {}", s.ddr[axis]);
+                assert!(s.ddr[axis] >= reach.lo[axis] - lim.accel - 1e-9, "tick {k}: {}", s.ddr[axis]);
+                far = far.max((s.r - inp.r).norm());
+                fast = fast.max(s.dr.norm());
+            }
+            let case = format!("variable {var} = {value}");
+            assert!(far < 10.0, "{case}: {far} m from the input");
+            let most = reach.hi[axis].max(-reach.lo[axis]) * FF_HOLD;
+            assert!(fast < 1.05 * most, "{case}: flown at {fast} m/s, above {most}");
+            assert_eq!(sh.ff.first, Some((var, value)), "{case}");
+        }
+    }
+
+    #[test]
     fn a_line_whose_generator_holds_its_outputs_is_flown_as_before() {
         // a line at 8 m/s from a generator that updates x_ref and x_ref_dot every 10 ms (or
         // 200 ms), measured every 1 ms: between its samples the reference stays where it was
@@ -530,7 +599,7 @@ mod tests {
                     inp.dr[0] = 8.0;
                 }
                 inp.pos[0] = 8.0 * k as f64 * ts;
-                let s = sh.shape(&lim, &inp, true, ts);
+                let s = sh.shape(&lim, &Reach::UNBOUNDED, &inp, true, ts);
                 assert_eq!(sh.ff.vel, Vector3::zeros(), "every {every}: tick {k}");
                 worst = worst.max((s.r[0] - 8.0 * k as f64 * ts).abs());
             }
@@ -551,7 +620,7 @@ mod tests {
             let mut inp = hover(3.0 * t - if t >= 2.0 { 0.5 } else { 0.0 });
             inp.dr[0] = 3.0;
             inp.pos = inp.r;
-            sh.shape(&lim, &inp, true, ts);
+            sh.shape(&lim, &Reach::UNBOUNDED, &inp, true, ts);
             assert_eq!(sh.ff, Unfollowed::default(), "t = {t}");
         }
     }
@@ -561,10 +630,11 @@ mod tests {
         let (lim, ts) = (limits(), 1e-3);
         for (dz, v_max) in [(2.0, lim.climb), (-2.0, lim.sink)] {
             let mut sh = Shaper::default();
-            sh.shape(&lim, &hover(0.0), true, ts);
+            sh.shape(&lim, &Reach::UNBOUNDED, &hover(0.0), true, ts);
             let mut inp = hover(0.0);
             inp.r[2] += dz;
-            let peak = (0..8000).map(|_| sh.shape(&lim, &inp, true, ts).dr[2].abs()).fold(0.0, f64::max);
+            let peak =
+                (0..8000).map(|_| sh.shape(&lim, &Reach::UNBOUNDED, &inp, true, ts).dr[2].abs()).fold(0.0, f64::max);
             assert!(peak <= v_max + 1e-9 && peak > 0.9 * v_max, "dz {dz}: {peak}");
         }
     }
