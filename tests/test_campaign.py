@@ -259,3 +259,29 @@ def test_payload_folders_are_shared_and_stale_ones_removed(tmp_path, monkeypatch
     os.utime(d / ".complete", (old, old))
     assert campaign._materialise({"catalog.toml": b"x = 1\n"}) == d
     assert time.time() - (d / ".complete").stat().st_mtime < 60
+
+
+def test_a_campaign_run_from_the_command_line_keeps_one_driver_per_worker(tmp_path):
+    # run as `python -m quadftc_sim.campaign` (what cargo xtask campaign does), every task started
+    # a quadsim driver of its own and left it waiting on its input until the worker ended
+    cmd = [sys.executable, "-m", "quadftc_sim.campaign", "--runs", "40", "--seed", "3", "--workers", "1",
+           "--batch", "4", "--fault-window", "3", "4", "--after", "2", "--out", str(tmp_path / "c")]
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    drivers = set()
+    while p.poll() is None:
+        ps = [line.split(None, 2) for line in subprocess.run(["ps", "-eo", "pid,ppid,args"], capture_output=True,
+                                                              text=True).stdout.splitlines()[1:]]
+        parent = {int(pid): int(ppid) for pid, ppid, *_ in ps}
+
+        def ours(pid):  # a descendant of this campaign (other campaigns may run on the machine)
+            while pid > 1:
+                pid = parent.get(pid, 0)
+                if pid == p.pid:
+                    return True
+            return False
+
+        drivers |= {int(r[0]) for r in ps if len(r) == 3 and "quadsim batch" in r[2] and ours(int(r[0]))}
+        time.sleep(0.05)
+    assert p.returncode == 0, p.stderr.read()[-2000:]
+    assert len(rows(tmp_path / "c")) == 40
+    assert 1 <= len(drivers) <= 2, f"{len(drivers)} drivers for 10 tasks on one worker"

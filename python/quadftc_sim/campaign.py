@@ -854,11 +854,15 @@ def run_campaign(runs: int, seed: int, out: Path, scheduler: str | None = None, 
             n_workers = max(1, len(client.scheduler_info()["workers"]))
             size = batch or (1 if engine == "fmpy" else max(1, min(16, len(todo) // (4 * n_workers))))
             payload = client.scatter(payload_files(engine), broadcast=True)
+            # The task by its module's name: run as `python -m quadftc_sim.campaign` this file is
+            # __main__, whose functions Dask pickles by value, each task with fresh globals, so
+            # every task started a driver of its own and left it waiting (625 per 10,000 runs).
+            from quadftc_sim.campaign import run_batch as task
             futures = {}
             for b in range(0, len(todo), size):
                 chunk = todo[b:b + size]
                 key = f"cases-{seed}-{engine}-{chunk[0]['id']}-{chunk[-1]['id']}"
-                futures[client.submit(run_batch, chunk, payload, engine, key=key, pure=False)] = chunk
+                futures[client.submit(task, chunk, payload, engine, key=key, pure=False)] = chunk
             new_file = not results.exists()
             with open(results, "a", newline="") as f:
                 w = csv.DictWriter(f, fieldnames=fields)
