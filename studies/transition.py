@@ -24,9 +24,13 @@ there):
   flight that survives the transition, which the controller did not find.
 
     .venv/bin/python studies/transition.py target/campaign/results.csv [--horizon 2.0] [--substep 0.002]
+        [--min-loss 0.5] [--relaxed-only]
 
 flies the lost runs of a campaign again natively with their traces and prints the table of
-docs/ftc_real_motors.md, section 8 (a few minutes per case). Needs CasADi: `pip install -e "python[studies]"`.
+docs/ftc_real_motors.md, section 8 (a minute to half an hour per case). The rows are kept in
+transition.json beside results.csv (a case solved with the same settings is not solved again),
+and flyable.md beside it says what the campaign survives over the runs some controller can fly
+(`cargo xtask results` carries it). Needs CasADi: `pip install -e "python[studies]"`.
 """
 
 from __future__ import annotations
@@ -242,27 +246,34 @@ def optimise(P: Problem, phi, start: np.ndarray, recovered: bool, max_iter: int 
             "drop": float(np.max(z0 - Xo[:, 2])), "commands": Uo, "states": Xo}
 
 
-def study(P: Problem, save: Path | None = None) -> dict:
+def study(P: Problem, save: Path | None = None, relaxed_only: bool = False) -> dict:
     """The relaxed and the recovered optimum from the controller's flight (polished with the exact
     Hessian where the limited-memory one did not converge); the relaxed one again from the
     recovered answer if that is lower (a recovered flight is a relaxed one too). With `save`, the
-    flights are written to save/<case>.npz (`save_flights`)."""
+    flights are written to save/<case>.npz (`save_flights`). `relaxed_only` skips the recovered
+    problem: enough to show that a case cannot be flown, never that it can."""
     phi = substep(P)
     t0 = time.time()
+    on_model = fly(P, phi, P.held)
     out = {"name": P.name, "margin": P.margin, "loss": P.loss, "step": P.h, "motor_tau": P.v["motor_tau"],
-           "model_error": replay(P, phi), "controller_drop": float(np.max(P.z_trace[0] - P.z_trace))}
+           "model_error": replay(P, phi), "controller_drop": float(np.max(P.z_trace[0] - P.z_trace)),
+           "controller_model_drop": float(np.max(P.x0[2] - on_model[:, 2]))}
 
     def best(start, recovered):
         r = optimise(P, phi, start, recovered)
-        if r["converged"]:
+        if r["converged"] and (recovered or r["drop"] <= out["controller_model_drop"] + 1e-3):
             return r
-        again = optimise(P, phi, r["commands"], recovered, max_iter=300, exact=True)
+        # (not converged, or ended above the flight it started from: polished with the exact
+        # Hessian, from its answer or, if that is worse than the start, from the start)
+        worse = r["drop"] > out["controller_model_drop"] + 1e-3 and not recovered
+        again = optimise(P, phi, start if worse else r["commands"], recovered, max_iter=300, exact=True)
         better = again["converged"] and (not r["converged"] or again["drop"] <= r["drop"])
         return again if better else r
 
-    res = {kind: best(P.held, kind == "recovered") for kind in ("relaxed", "recovered")}
-    rec, rel = res["recovered"], res["relaxed"]
-    if rec["converged"] and (not rel["converged"] or rec["drop"] < rel["drop"]):
+    kinds = ("relaxed",) if relaxed_only else ("relaxed", "recovered")
+    res = {kind: best(P.held, kind == "recovered") for kind in kinds}
+    rec, rel = res.get("recovered"), res["relaxed"]
+    if rec is not None and rec["converged"] and (not rel["converged"] or rec["drop"] < rel["drop"]):
         again = best(rec["commands"], False)
         if again["converged"] and again["drop"] <= rec["drop"]:
             res["relaxed"] = again
@@ -275,6 +286,8 @@ def study(P: Problem, save: Path | None = None) -> dict:
                      "drop": r["drop"],
                      "opposite_mean": float(np.mean(r["commands"][1:, opp]) / P.v["F_max"]),
                      "max_tilt": float(np.max(tilt(r["states"])))}
+    if relaxed_only:
+        out["recovered"] = {"converged": False, "ends_recovered": False, "status": "not solved", "drop": math.nan}
     out["seconds"] = round(time.time() - t0, 1)
     if save is not None:
         save_flights(save / f"{P.name}.npz", P, fly(P, phi, P.held), res)
@@ -332,20 +345,62 @@ def lost_entries(results: Path, seed: int) -> list[dict]:
     return [cases[int(r["id"])]["entry"] for r in rows if r.get("status") == "ok" and r["survived"] == "0"]
 
 
+VERDICTS = {"unflyable": "cannot be flown", "flyable": "can be flown", "open": "open",
+            "solver": "open (the solver's answer is above the controller's)"}
+
+
+def verdict_of(r: dict, band: float) -> str:
+    """`unflyable`: the relaxed optimum (a least peak drop) is above the lost band by more than
+    the model's error against the native flight, and no worse than the controller's own commands
+    on the model (an answer above a flight the model already has is not an optimum); `flyable`: a
+    recovered flight within the band by that error, its commands flown again on the model; else
+    `open`, or `solver` where IPOPT ended above the controller's flight."""
+    rel, rec = r["relaxed"], r["recovered"]
+    # (rows written before the controller's flight on the model was kept: the native flight and
+    # the model's largest difference from it)
+    on_model = r.get("controller_model_drop", r["controller_drop"] + r["model_error"])
+    err = r["model_error"]
+    if rel["converged"] and rel["drop"] > band + err:
+        return "unflyable" if rel["drop"] <= on_model + 1e-3 else "solver"
+    if rec.get("ends_recovered", rec["converged"]) and rec["drop"] <= band - err:
+        return "flyable"
+    return "open"
+
+
+def flyable_markdown(results: Path, rows: list[dict], band: float, command: str) -> str:
+    """What the campaign survives over the runs some controller can fly: its lost runs that the
+    study shows no controller can fly counted apart, every other run (studied or not) counted."""
+    from quadftc_sim.campaign import wilson
+
+    ran = [r for r in csv.DictReader(open(results)) if r.get("status") == "ok"]
+    lost = {f"case-{r['id']}" for r in ran if r["survived"] == "0"}
+    verdicts = {r["name"]: verdict_of(r, band) for r in rows if r["name"] in lost}
+    unflyable = sum(v == "unflyable" for v in verdicts.values())
+    survived = len(ran) - len(lost)
+    p, lo, hi = wilson(survived, len(ran) - unflyable)
+    count = {k: sum(v == k for v in verdicts.values()) for k in VERDICTS}
+    return "\n".join([
+        f"`{command}`", "",
+        f"Lost: {len(lost)} of {len(ran)} runs. The optimal transition (docs/ftc_real_motors.md, section 8) "
+        f"on {len(verdicts)} of them: {count['unflyable']} cannot be flown by any controller, "
+        f"{count['flyable']} can, {count['open'] + count['solver']} open; {len(lost) - len(verdicts)} not studied "
+        "(counted as flyable).", "",
+        f"Survival over what can be flown: {100 * p:.2f} % [{100 * lo:.2f}, {100 * hi:.2f}] "
+        f"({survived}/{len(ran) - unflyable})", "",
+        markdown([r for r in rows if r["name"] in lost], band), ""])
+
+
 def markdown(rows: list[dict], band: float) -> str:
     def cell(r):
+        if r["status"] == "not solved":
+            return "-"
         return f"{100 * r['drop']:.0f}" + ("" if r["converged"] else " (not converged)")
 
     lines = [f"| case | loss | margin | step (ms) | lag (ms) | controller (cm) | relaxed optimum (cm) | "
              f"recovered optimum (cm) | verdict |", "|---|---|---|---|---|---|---|---|---|"]
     for r in sorted(rows, key=lambda r: r["margin"]):
         rel, rec = r["relaxed"], r["recovered"]
-        if rel["converged"] and rel["drop"] > band:
-            verdict = "cannot be flown"
-        elif rec.get("ends_recovered", rec["converged"]) and rec["drop"] <= band:
-            verdict = "can be flown"  # the commands flown again on the model end recovered
-        else:
-            verdict = "open"
+        verdict = VERDICTS[verdict_of(r, band)]
         lines.append(f"| {r['name']} | {r['loss']:.2f} | {r['margin']:.3f} | {1e3 * r['step']:g} | "
                      f"{1e3 * r['motor_tau']:.0f} | {100 * min(r['controller_drop'], 9.99):.0f} | {cell(rel)} | "
                      f"{cell(rec)} | {verdict} |")
@@ -364,8 +419,10 @@ def main(argv=None) -> int:
     ap.add_argument("--only", nargs="*", help="case names")
     ap.add_argument("--substep", type=float, default=SUBSTEP,
                     help="the model's sub-step at most (s; the plant's by default, 2e-3 halves the work)")
-    ap.add_argument("--json", type=Path, help="write the rows here")
+    ap.add_argument("--json", type=Path, help="the rows, kept and resumed (default: transition.json beside results)")
     ap.add_argument("--save", type=Path, help="write each case's flights (controller and optima) to DIR/<case>.npz")
+    ap.add_argument("--relaxed-only", action="store_true",
+                    help="solve the relaxed problem only: shows what cannot be flown, in half the time")
     ap.add_argument("--tilted-spin", action="store_true",
                     help="print the spinning hover's pair thrust against the opposite rotor's share, and stop")
     a = ap.parse_args(argv)
@@ -379,23 +436,43 @@ def main(argv=None) -> int:
             print(f"| {rho:.2f} | {e['pair_thrust']:.3f} | {100 * (base / e['pair_thrust'] - 1):+.1f} % | "
                   f"{e['spin_rate']:.2f} | {e['axis_tilt']:.1f} |")
         return 0
-    entries = [e for e in lost_entries(a.results, a.seed) if e["faults"][0]["loss"] >= a.min_loss
-               and (not a.only or e["name"] in a.only)]
+    # The rows are kept beside the campaign, each with its settings. Every lost run is flown
+    # again natively: a row is used only for the same flight (the same controller drop: a
+    # campaign run again with another controller gets its changed runs solved again), and a
+    # case already solved with the same settings is not solved again.
+    out = a.json or a.results.parent / "transition.json"
+    settings = {"horizon": a.horizon, "substep": a.substep}
+    kept = {r["name"]: r for r in (json.loads(out.read_text()) if out.exists() else [])
+            if all(r.get(k) == x for k, x in settings.items())
+            and (a.relaxed_only or r["recovered"]["status"] != "not solved")}
+    lost = [e for e in lost_entries(a.results, a.seed) if e["faults"][0]["loss"] >= a.min_loss]
     v, cat = vehicle(), Catalog.load()
-    rows, band = [], 0.0
+    band = float(cat.resolve(lost[0]).windows["lost_band"]) if lost else 0.5
+    rows = []
     with tempfile.TemporaryDirectory() as d:
-        run_batch(entries, trace_dir=Path(d))
-        for e in entries:
-            spec = cat.resolve(e)
-            band = spec.windows["lost_band"]
+        if lost:
+            run_batch(lost, trace_dir=Path(d))
+        for e in lost:
+            P = problem(cat.resolve(e), load_trace(Path(d) / f"{e['name']}.npy"), v, a.horizon, a.substep)
+            old = kept.get(e["name"])
+            if old is not None and abs(old["controller_drop"] - float(np.max(P.z_trace[0] - P.z_trace))) < 1e-9:
+                rows.append(old)
+                continue
+            if a.only and e["name"] not in a.only:
+                continue
             if a.save:
                 a.save.mkdir(parents=True, exist_ok=True)
-            r = study(problem(spec, load_trace(Path(d) / f"{e['name']}.npy"), v, a.horizon, a.substep), a.save)
+            r = study(P, a.save, a.relaxed_only) | settings
             print(json.dumps(r), file=sys.stderr, flush=True)
             rows.append(r)
-    if a.json:
-        a.json.write_text(json.dumps(rows, indent=1))
-    print(markdown(rows, band))
+            # (after each case, with the rows not yet reached: a study resumes)
+            later = [x for n, x in kept.items() if n not in {y["name"] for y in rows}]
+            out.write_text(json.dumps(rows + later, indent=1))
+    out.write_text(json.dumps(rows, indent=1))
+    command = " ".join([".venv/bin/python studies/transition.py", *(argv if argv is not None else sys.argv[1:])])
+    text = flyable_markdown(a.results, rows, band, command)
+    (a.results.parent / "flyable.md").write_text(text)
+    print(text)
     return 0
 
 

@@ -100,3 +100,25 @@ def test_the_tilted_spin_is_a_hover_of_the_plant_and_its_family_starts_at_the_pa
     # in this millisecond; the model's smoothed rotor speeds (1 rad/s low) leave 2e-5.
     assert np.allclose(x1[10:13], x0[10:13], atol=1e-4), (x1[10:13], x0[10:13])
     assert abs(x1[5]) < 1e-6, "no vertical acceleration"
+
+
+def test_what_can_be_flown_counts_apart_only_what_the_study_shows_unflyable(tmp_path):
+    # 1000 runs, 3 lost: one shown unflyable, one flyable, one not studied (counted as flyable);
+    # a relaxed "optimum" above the controller's own flight on the model is no proof
+    from transition import flyable_markdown, verdict_of
+
+    def row(name, rel, rec, on_model, rec_ok=True):
+        return {"name": name, "margin": 1.02, "loss": 1.0, "step": 0.01, "motor_tau": 0.04, "model_error": 0.01,
+                "controller_drop": on_model, "controller_model_drop": on_model,
+                "relaxed": {"converged": True, "drop": rel, "status": "Solve_Succeeded"},
+                "recovered": {"converged": rec_ok, "ends_recovered": rec_ok, "drop": rec, "status": "Solve_Succeeded"}}
+
+    unflyable, flyable, solver = row("case-1", 0.62, 0.7, 0.9, False), row("case-2", 0.3, 0.31, 0.6), row("case-3", 1.05, 1.7, 0.74, False)
+    assert [verdict_of(r, 0.5) for r in (unflyable, flyable, solver)] == ["unflyable", "flyable", "solver"]
+    results = tmp_path / "results.csv"
+    with open(results, "w") as f:
+        f.write("id,status,survived\n" + "".join(f"{i},ok,{0 if i in (1, 2, 3) else 1}\n" for i in range(1000)))
+    text = flyable_markdown(results, [unflyable, flyable], 0.5, "cmd")
+    assert "Lost: 3 of 1000 runs" in text and "1 cannot be flown by any controller, 1 can, 0 open; 1 not studied" in text
+    assert "Survival over what can be flown: 99.80 %" in text and "(997/999)" in text, text
+    assert "| case-1 |" in text and text.count("cannot be flown") == 2, text

@@ -55,6 +55,11 @@ pub fn results() -> R {
         let d = target.join(dir);
         let cmd = campaign_command(&d, dir);
         md.push_str(&part(title, &cmd, read(&d.join("summary.md"))));
+        // The optimal-transition study of its lost runs, where one was made (studies/transition.py
+        // writes flyable.md beside the campaign, its command first).
+        if let Some(f) = read(&d.join("flyable.md")) {
+            md.push_str(&format!("\n### What can be flown\n\n{}\n", f.trim_end()));
+        }
     }
     md.push_str(&part("Benchmarks", "cargo xtask bench", bench_table(&root)?));
     let out = root.join("docs/results.md");
