@@ -84,12 +84,11 @@ impl Config {
         self.design_lag() > 0.0 || self.delayed()
     }
 
-    /// Whether the spin mode's transition may be planned (control::plan): physical rotors, a lag
-    /// told (the prediction is only as good as its model: with the 10 ms design lag standing in
-    /// for a lag not told, plant lags of 30 to 50 ms sank deeper than with the law alone), a
-    /// window.
+    /// Whether the spin mode's transition may be planned (control::plan): physical rotors (with
+    /// a lag told, or the design lag standing in for one not told, then only below
+    /// plan::UNTOLD_MARGIN), a window.
     pub fn plans(&self) -> bool {
-        self.ftc == FtcMode::Spin && self.thrust_limits && self.motor_tau > 0.0 && self.plan_window > 0.0
+        self.ftc == FtcMode::Spin && self.thrust_limits && self.design_lag() > 0.0 && self.plan_window > 0.0
     }
 
     /// The rotor lag the spin-mode LQR is designed for: motor_tau, or, told none with physical

@@ -224,8 +224,10 @@ mod tests {
         let d = testing::design();
         let r = d.regime;
         assert!(r.spin_ftc && r.partial_on && r.can_probe && r.pair_limits);
-        // No lag told: no planned transition, the attitude loops' own gains.
-        assert!(!r.plans && !r.delayed && !r.delayed_attitude);
+        // No lag told: the transition planned with the design lag standing in, the attitude
+        // loops' own gains; without thrust limits nothing to plan.
+        assert!(r.plans && !r.delayed && !r.delayed_attitude);
+        assert!(!Regime::new(&Config { thrust_limits: false, ..cfg }).plans);
         assert_eq!(d.spin.len(), 4);
         let r = Regime::new(&Config { motor_tau: 0.03, ..cfg });
         assert!(r.plans && r.delayed_attitude && !r.delayed);

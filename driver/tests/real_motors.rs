@@ -510,6 +510,42 @@ fn at_a_low_thrust_margin_the_planned_transition_flies_what_the_law_alone_loses(
     );
 }
 
+/// A total loss of `rotor` in hover at a thrust margin of 1.01 (F_max 1.01 x half the weight of a
+/// plant 8 % heavier than the controller's model), an 8 ms lag not told, at 10 ms steps.
+fn low_margin_untold(rotor: usize, plan_window: f64) -> Experiment {
+    let m = 0.7;
+    hover_loss(
+        &format!("low_margin_untold_r{rotor}_plan{plan_window}"),
+        rotor,
+        1.0,
+        1.01 * m * 9.81 / 2.0,
+        0.01,
+        &[
+            (Side::Plant, "m", m),
+            (Side::Plant, "motor_tau", 0.008),
+            (Side::Controller, "comm_step", 0.01),
+            (Side::Controller, "plan_window", plan_window),
+        ],
+    )
+}
+
+#[test]
+fn told_no_lag_the_transition_is_planned_below_a_margin_of_1_1() {
+    quad_testkit::needs_fmus!();
+    // The prediction flies the 10 ms design lag for the plant's: the law alone sinks 0.80 m,
+    // planned 0.30 m (the campaigns' not-told losses were all at margins of 1.00 to 1.03).
+    for rotor in 1..=4 {
+        let (_, law) = run(&low_margin_untold(rotor, 0.0));
+        let e = low_margin_untold(rotor, 2.0);
+        let (_, plan) = run(&e);
+        let n = e.name();
+        assert!(law.lost && law.max_alt_drop > 0.5, "{n}: the law alone sinks {} m", law.max_alt_drop);
+        assert!(!plan.lost && plan.max_alt_drop < 0.4, "{n}: planned, the drop is {} m", plan.max_alt_drop);
+        assert_eq!(plan.detected_rotor, rotor as i32);
+        in_limits(&e, &plan);
+    }
+}
+
 #[test]
 fn at_the_lowest_margins_the_plan_enters_the_tilted_spin() {
     quad_testkit::needs_fmus!();

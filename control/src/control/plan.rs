@@ -33,6 +33,10 @@ pub const BLOCK: f64 = 0.02;
 /// The longest communication step the transition is planned at [s] (the spin mode is flown up
 /// to 50 ms steps; the work of a plan grows with the step's sub-steps).
 pub const HOLD_MAX: f64 = 0.05;
+/// The thrust margin (the pair's 2 F_max over the weight) below which a transition is planned
+/// when no lag is told (`plan_margin` with a lag told): the campaigns lose total losses only
+/// below it (docs/ftc_real_motors.md, section 9).
+pub const UNTOLD_MARGIN: f64 = 1.1;
 /// The longest prediction horizon (bounds the work of a tick: 8 candidates of 400 sub-steps).
 pub const HORIZON_MAX: f64 = 2.0;
 /// The tilted spin the plan may enter: the opposite rotor's largest share of the pair's mean
@@ -282,7 +286,11 @@ pub fn transition(
     // The command is held over the communication step: the told one, or the last
     // step's length if longer (a master may not tell it).
     let hold = p.comm_step.max(s.last_step_ticks as f64 * ts).max(ts);
-    let low_margin = 2.0 * p.f_max < p.plan_margin * mass * v.g;
+    // Told no lag, the prediction flies the design lag for the plant's: only below
+    // UNTOLD_MARGIN, where the law alone loses vehicles (above it the model's error costs
+    // more than the plan gains: at 1.25, 4 to 11 mm deeper and twice the tilt).
+    let margin = if p.motor_tau > 0.0 { p.plan_margin } else { p.plan_margin.min(UNTOLD_MARGIN) };
+    let low_margin = 2.0 * p.f_max < margin * mass * v.g;
     if !(d.regime.plans && since < p.plan_window && low_margin && hold <= HOLD_MAX) {
         return raw;
     }
@@ -291,7 +299,7 @@ pub fn transition(
         mass,
         s: &d.spin[j],
         f_max: p.f_max,
-        motor_tau: p.motor_tau,
+        motor_tau: p.design_lag(),
         reaction: p.rotor_reaction,
         acc: sp.acc,
         kp: g.pos.kp,
@@ -459,19 +467,22 @@ mod tests {
             s.supervisor.on_flag(1, FtcMode::Spin, 0.1);
             assert_eq!(transition(&cfg, d, &mut s, &g, &inp, &sp, 1.0, raw, Some(1), Sample::Held, 0.1, false), raw);
             assert_eq!(s.mass_at_switch, None);
-            // Answered: the mass at the switch is kept; no lag told, nothing planned.
+            // Answered: the mass at the switch is kept; at this margin (2.5 x hover) nothing planned.
             assert_eq!(
                 transition(&cfg, d, &mut s, &g, &inp, &sp, 1.0, raw, Some(1), Sample::Answered, 0.1, false),
                 raw
             );
             assert!((s.mass_at_switch.unwrap() - cfg.vehicle.m).abs() < 1e-12);
-            // A lag told and a thrust margin of 1.06: planned, the law's command with its torque scaled.
-            let cfg = Config { motor_tau: 0.035, f_max: 1.06 * cfg.vehicle.m * cfg.vehicle.g / 2.0, ..cfg };
-            let d = Design::new(&cfg).unwrap();
-            let mut s = State::new(&cfg, &g, &inp);
-            s.supervisor.on_flag(1, FtcMode::Spin, 0.1);
-            let f = transition(&cfg, &d, &mut s, &g, &inp, &sp, 1.0, raw, Some(1), Sample::Answered, 0.1, false);
-            assert!(s.plan_scale.is_some() && f != raw, "{f:?} {:?}", s.plan_scale);
+            // A thrust margin of 1.06, a lag told or not (the design lag standing in; below
+            // UNTOLD_MARGIN): planned, the law's command with its torque scaled.
+            for motor_tau in [0.035, 0.0] {
+                let cfg = Config { motor_tau, f_max: 1.06 * cfg.vehicle.m * cfg.vehicle.g / 2.0, ..cfg };
+                let d = Design::new(&cfg).unwrap();
+                let mut s = State::new(&cfg, &g, &inp);
+                s.supervisor.on_flag(1, FtcMode::Spin, 0.1);
+                let f = transition(&cfg, &d, &mut s, &g, &inp, &sp, 1.0, raw, Some(1), Sample::Answered, 0.1, false);
+                assert!(s.plan_scale.is_some() && f != raw, "{motor_tau}: {f:?} {:?}", s.plan_scale);
+            }
         }
     }
 }
