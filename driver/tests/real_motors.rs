@@ -467,17 +467,22 @@ fn a_heavy_vehicle_with_a_lag_not_told_raises_no_false_alarm_at_the_circles_star
 /// A total loss of `rotor` in hover at a thrust margin of 1.06 (F_max 1.06 x half the weight
 /// of a plant 8 % heavier than the controller's model), a 35 ms lag told, at `step`.
 fn low_margin(rotor: usize, step: f64, plan_window: f64) -> Experiment {
+    low_margin_lag(rotor, 1.06, step, plan_window, 0.035, true)
+}
+
+/// The same at `margin`, with the plant's `lag`, told or not.
+fn low_margin_lag(rotor: usize, margin: f64, step: f64, plan_window: f64, lag: f64, told: bool) -> Experiment {
     let m = 0.7;
     hover_loss(
-        &format!("low_margin_r{rotor}_step{step}_plan{plan_window}"),
+        &format!("low_margin_r{rotor}_m{margin}_step{step}_plan{plan_window}_lag{lag}_told{told}"),
         rotor,
         1.0,
-        1.06 * m * 9.81 / 2.0,
+        margin * m * 9.81 / 2.0,
         step,
         &[
             (Side::Plant, "m", m),
-            (Side::Plant, "motor_tau", 0.035),
-            (Side::Controller, "motor_tau", 0.035),
+            (Side::Plant, "motor_tau", lag),
+            (Side::Controller, "motor_tau", if told { lag } else { 0.0 }),
             (Side::Controller, "comm_step", step),
             (Side::Controller, "plan_window", plan_window),
         ],
@@ -510,33 +515,15 @@ fn at_a_low_thrust_margin_the_planned_transition_flies_what_the_law_alone_loses(
     );
 }
 
-/// A total loss of `rotor` in hover at a thrust margin of 1.01 (F_max 1.01 x half the weight of a
-/// plant 8 % heavier than the controller's model), an 8 ms lag not told, at 10 ms steps.
-fn low_margin_untold(rotor: usize, plan_window: f64) -> Experiment {
-    let m = 0.7;
-    hover_loss(
-        &format!("low_margin_untold_r{rotor}_plan{plan_window}"),
-        rotor,
-        1.0,
-        1.01 * m * 9.81 / 2.0,
-        0.01,
-        &[
-            (Side::Plant, "m", m),
-            (Side::Plant, "motor_tau", 0.008),
-            (Side::Controller, "comm_step", 0.01),
-            (Side::Controller, "plan_window", plan_window),
-        ],
-    )
-}
-
 #[test]
 fn told_no_lag_the_transition_is_planned_below_a_margin_of_1_1() {
     quad_testkit::needs_fmus!();
-    // The prediction flies the 10 ms design lag for the plant's: the law alone sinks 0.80 m,
-    // planned 0.30 m (the campaigns' not-told losses were all at margins of 1.00 to 1.03).
+    // At a margin of 1.01, an 8 ms lag not told, 10 ms steps, the prediction flies the 10 ms
+    // design lag for the plant's: the law alone sinks 0.80 m, planned 0.30 m (the campaigns'
+    // not-told losses were all at margins of 1.00 to 1.03).
     for rotor in 1..=4 {
-        let (_, law) = run(&low_margin_untold(rotor, 0.0));
-        let e = low_margin_untold(rotor, 2.0);
+        let (_, law) = run(&low_margin_lag(rotor, 1.01, 0.01, 0.0, 0.008, false));
+        let e = low_margin_lag(rotor, 1.01, 0.01, 2.0, 0.008, false);
         let (_, plan) = run(&e);
         let n = e.name();
         assert!(law.lost && law.max_alt_drop > 0.5, "{n}: the law alone sinks {} m", law.max_alt_drop);
