@@ -6,7 +6,10 @@
 //! - angles in degrees (or rates in degrees): over a window the change of roll or pitch is
 //!   about 57 times (or a 57th of) the integral of its rate; roll or pitch beyond a full turn;
 //! - altitude positive down: the vertical velocity changes against what the thrust commanded
-//!   gives, over two windows in a row;
+//!   gives, over two windows in a row, while the altitude runs away from its reference (the
+//!   altitude loop of a z positive down is unstable). Without the runaway, wind fools the test:
+//!   the drag of a tilted vehicle in a mean wind pulls it down by up to 8 m/s2 that the thrust
+//!   model does not hold, so turbulence alone gives windows against the thrust;
 //! - body rates unconnected: p, q, r stay at their start values while the Euler rates move;
 //! - a feed-forward its reference does not follow (raised by the reference shaper, which does
 //!   not fly it: control::shape).
@@ -27,6 +30,9 @@ pub const WINDOW: f64 = 0.25;
 /// The smallest angle change [rad] and velocity change [m/s] a window judges.
 const MIN_TURN: f64 = 0.1;
 const MIN_DV: f64 = 0.3;
+/// The altitude error [m] of a runaway (the shaped reference is within centimetres in flight,
+/// decimetres in severe turbulence).
+const AWAY: f64 = 0.5;
 /// An Euler rate above this [rad/s] is motion that body rates must show.
 const MOVING: f64 = 0.2;
 
@@ -78,12 +84,12 @@ impl Plausibility {
         }
         self.acc_int += (u_t * e[0].cos() * e[1].cos() / m - g) * h;
         if self.t >= WINDOW {
-            self.judge(e, inp.vel[2]);
+            self.judge(e, inp.vel[2], inp.pos[2] - inp.r[2]);
         }
     }
 
-    /// The end of a window.
-    fn judge(&mut self, e: &Vector3<f64>, vz: f64) {
+    /// The end of a window (`dz`: the altitude less its reference).
+    fn judge(&mut self, e: &Vector3<f64>, vz: f64, dz: f64) {
         for i in 0..2 {
             let (turn, int) = (e[i] - self.angles0[i], self.rate_int[i]);
             let ratio = turn / int;
@@ -92,7 +98,8 @@ impl Plausibility {
             }
         }
         let dv = vz - self.vz0;
-        let against = dv.abs() > MIN_DV && self.acc_int.abs() > MIN_DV && dv * self.acc_int < 0.0;
+        let runaway = dz.abs() > AWAY && dz * vz > 0.0;
+        let against = runaway && dv.abs() > MIN_DV && self.acc_int.abs() > MIN_DV && dv * self.acc_int < 0.0;
         self.against = if against { self.against + 1 } else { 0 };
         if self.against >= 2 {
             self.raise(Z_DOWN, vz);
@@ -153,8 +160,9 @@ mod tests {
             inp.euler[0] = angle_scale * a * (w * t).sin();
             inp.euler_rates[0] = a * w * (w * t).cos();
             inp.body_rates = if unconnected { Vector3::zeros() } else { inp.euler_rates };
-            // the vehicle climbs as the thrust above its weight makes it
+            // the vehicle climbs as the thrust above its weight makes it, away from its reference 0
             inp.vel[2] = z_sign * (u_t / M - G) * t;
+            inp.pos[2] = z_sign * (u_t / M - G) * t * t / 2.0;
             p.measured(&inp, h, u_t, M, G, true);
         }
         p
@@ -193,8 +201,27 @@ mod tests {
 
     #[test]
     fn an_altitude_positive_down_is_raised() {
-        let p = fly(1.0, 1.0, -1.0, false, 1.3 * M * G);
+        let p = fly(1.5, 1.0, -1.0, false, 1.3 * M * G);
         assert_eq!(p.raised, Z_DOWN);
+    }
+
+    #[test]
+    fn a_climb_slowing_to_its_reference_against_a_drag_the_thrust_model_lacks_raises_nothing() {
+        // A take-off into a mean wind (case cruise_0ms_light): the tilted vehicle's drag pulls
+        // it down by 3 m/s2 more than the thrust model says, so its climb at 1.2 m/s slows by
+        // 0.4 m/s a window while the thrust says it speeds up by 0.7; it nears its reference.
+        let mut p = Plausibility::default();
+        let (h, slow) = (1e-3, 0.75);
+        for k in 0..1000 {
+            let t = k as f64 * h;
+            let mut inp = Inputs::default();
+            let tt = t.min(slow);
+            inp.vel[2] = 1.2 * (1.0 - tt / slow);
+            inp.pos[2] = 1.2 * (tt - tt * tt / (2.0 * slow));
+            inp.r[2] = 1.2 * slow / 2.0;
+            p.measured(&inp, h, 1.3 * M * G, M, G, true);
+        }
+        assert_eq!(p.raised, 0);
     }
 
     #[test]

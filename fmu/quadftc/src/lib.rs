@@ -889,7 +889,7 @@ fn warn_doubts(reported: &mut u8, c: &Controller, io: &Store, h: f64, log: &mut 
     if new & plausibility::Z_DOWN != 0 {
         log.warning(format_args!(
             "{f}: z, z_dot: at {t} s after the start the vertical velocity (z_dot = {} m/s) moves against the \
-             thrust commanded, twice in a row: is z positive down? The controller's z is the altitude, up",
+             thrust commanded, twice in a row, running away from z_ref: is z positive down? The controller's z is the altitude, up",
             Num(p.value[1])
         ));
     }
