@@ -376,6 +376,60 @@ impl Probe {
     }
 }
 
+/// The smallest cos(phi) cos(theta) the thrust row of [`body_fault`] divides by (a vehicle
+/// tilted 78 degrees and more is being lost whatever its rotors).
+const TILT_FLOOR: f64 = 0.2;
+
+/// What [`body_fault`] needs of a tick's attitude `e` and Euler rates `de` (computed once).
+#[derive(Clone, Copy, Debug)]
+pub struct BodyFrame {
+    /// W(e) of omega = W e'
+    pub w: nalgebra::Matrix3<f64>,
+    /// the body rates W e'
+    pub rates: Vector3<f64>,
+    /// W' e'
+    pub coupling: Vector3<f64>,
+    /// cos(phi) cos(theta), at least TILT_FLOOR
+    pub tilt: f64,
+}
+
+impl BodyFrame {
+    pub fn new(e: &Vector3<f64>, de: &Vector3<f64>) -> Self {
+        use quad_model::kinematics::{body_rate_coupling, euler_rate_matrix};
+        let w = euler_rate_matrix(e);
+        BodyFrame { w, rates: w * de, coupling: body_rate_coupling(e, de), tilt: w[(2, 2)].max(TILT_FLOOR) }
+    }
+}
+
+/// The observer's fault estimate `f` (observer order, under its input `u`) in the body frame,
+/// before it is attributed to rotors: in the `frame` of the tick's attitude and Euler rates, at
+/// the residual rotor speed `omega`, with `xi` the known part of the Euler accelerations
+/// (known_accelerations). The observer is eq. (1) in Euler angles: it explains the Euler
+/// accelerations as e'' = xi + I^-1 (u + f), while the rotors act on the body rates: with
+/// omega = W(e) e', I omega' + omega x (I omega + J_m Omega e3) + K_rot omega = tau, and
+/// omega' = W e'' + W' e'. So the torque the rotors give is that tau, and the fault tau - u.
+/// Level and at rest this is f (W = I, W' = 0, and the paper's xi is the rigid body's terms at
+/// W = I). Tilted, the Euler rows mix: a total loss of rotor 3 at phi = -0.53, theta = 0.31 (a
+/// turbulent cruise) read eq. (5) levels of -2.9 and 2.3 on rotors 1 and 2, beyond the
+/// plausibility bound. The thrust row, a vertical force, is the thrust lost times
+/// cos(phi) cos(theta).
+pub fn body_fault(
+    v: &quad_model::Vehicle,
+    frame: &BodyFrame,
+    omega: f64,
+    xi: &Vector3<f64>,
+    u: &Vector4<f64>,
+    f: &Vector4<f64>,
+) -> Vector4<f64> {
+    let j = v.inertia();
+    let eta_dd = xi + Vector3::new(u[0] + f[0], u[1] + f[1], u[2] + f[2]).component_div(&j);
+    let w = frame.rates;
+    let w_dot = frame.w * eta_dd + frame.coupling;
+    let h = j.component_mul(&w) + Vector3::z() * (v.j_m * omega);
+    let tau = j.component_mul(&w_dot) + w.cross(&h) + v.k_rot.component_mul(&w);
+    Vector4::new(tau[0] - u[0], tau[1] - u[1], tau[2] - u[2], f[3] / frame.tilt)
+}
+
 /// Eq. (5): lost thrust per rotor, f_o = -E^-1 P f_hat, with P reordering (U_phi, U_theta,
 /// U_psi, U_T) into eq. (2)'s (U_T, U_phi, U_theta, U_psi). Positive when thrust is lost.
 pub fn lost_thrust(e_inv: &nalgebra::Matrix4<f64>, f_hat: &Vector4<f64>) -> Vector4<f64> {
@@ -649,6 +703,49 @@ mod tests {
             let f_hat = -Vector4::new(w[1], w[2], w[3], w[0]);
             let f_o = lost_thrust(&a.e_inv, &f_hat);
             assert!((f_o - lost).norm() < 1e-12, "rotor {}: {f_o}", j + 1);
+        }
+    }
+
+    #[test]
+    fn a_loss_read_in_euler_rates_at_a_tilt_maps_back_to_its_rotor_in_the_body_frame() {
+        use quad_model::dynamics::known_accelerations;
+        use quad_model::kinematics::{body_from_euler_rates, body_rate_coupling, euler_rates_from_body};
+        let v = crate::testing::config().vehicle;
+        let a = crate::allocation::Allocation::new(v.l, v.d_over_b()).unwrap();
+        let j = v.inertia();
+        // a turbulent cruise's attitude (wind campaign case 955 of seed 606), rotor 3 lost
+        let f = Vector4::new(2.4, 2.4, 2.4, 2.4);
+        let mut lost = Vector4::zeros();
+        lost[2] = f[2];
+        let reorder = |w: Vector4<f64>| Vector4::new(w[1], w[2], w[3], w[0]);
+        let (u, tau) = (reorder(a.wrench(&f)), reorder(a.wrench(&(f - lost))));
+        for (e, de, omega) in [
+            (Vector3::new(-0.53, 0.31, 1.0), Vector3::zeros(), 0.0),
+            (Vector3::new(-0.53, 0.31, 1.0), Vector3::new(4.0, -3.5, 1.5), 300.0),
+            (Vector3::zeros(), Vector3::new(4.0, -3.5, 1.5), 300.0),
+            (Vector3::zeros(), Vector3::zeros(), 300.0),
+        ] {
+            // the rigid body under tau, and what the Euler-rate observer reads of it:
+            // I (e'' - xi) - u, the thrust row the vertical force lost
+            let w = body_from_euler_rates(&e, &de);
+            let h = j.component_mul(&w) + Vector3::z() * (v.j_m * omega);
+            let t3 = Vector3::new(tau[0], tau[1], tau[2]);
+            let w_dot = (t3 - w.cross(&h) - v.k_rot.component_mul(&w)).component_div(&j);
+            let eta_dd = euler_rates_from_body(&e, &(w_dot - body_rate_coupling(&e, &de)));
+            let xi = known_accelerations(&v, &de, omega);
+            let read = j.component_mul(&(eta_dd - xi));
+            let tilt = e[0].cos() * e[1].cos();
+            let f_hat = Vector4::new(read[0] - u[0], read[1] - u[1], read[2] - u[2], (tau[3] - u[3]) * tilt);
+            let body = lost_thrust(&a.e_inv, &body_fault(&v, &BodyFrame::new(&e, &de), omega, &xi, &u, &f_hat));
+            assert!((body - lost).norm() < 1e-9, "e {e}, de {de}: {body} against {lost}");
+            if de == Vector3::zeros() && e == Vector3::zeros() {
+                // level and at rest the Euler rows are the body's
+                assert!((lost_thrust(&a.e_inv, &f_hat) - lost).norm() < 1e-9);
+            } else if e != Vector3::zeros() {
+                // read in Euler rates, eq. 5 puts a whole rotor's thrust on a healthy one
+                let euler = lost_thrust(&a.e_inv, &f_hat);
+                assert!((0..4).any(|i| i != 2 && euler[i].abs() > f[i]), "{euler}");
+            }
         }
     }
 

@@ -9,7 +9,7 @@ use nalgebra::{Vector3, Vector4};
 use quad_model::dynamics::known_accelerations;
 use quad_model::motor::lag_towards;
 
-use super::{known_term, lost_thrust, torque_loe, torque_loe_rp, Correction, V8};
+use super::{body_fault, known_term, lost_thrust, torque_loe, torque_loe_rp, BodyFrame, Correction, V8};
 use crate::config::{Config, Gains};
 use crate::design::Design;
 use crate::io::{Inputs, Sample};
@@ -77,14 +77,23 @@ pub fn correct(cfg: &Config, d: &Design, s: &mut State, g: &Gains, inp: &Inputs,
     }
     let (correction, f_eq) = s.observer.correct_injected(&d.obs_gains, &y, ts);
     s.f_eq = f_eq;
-    let f_o = lost_thrust(&d.alloc.e_inv, &s.observer.f_hat);
+    // Eq. (5) and the torque estimate attribute the fault to rotors in the body frame.
+    let frame = BodyFrame::new(&inp.euler, &inp.euler_rates);
+    let body = |u: &Vector4<f64>, f: &Vector4<f64>| body_fault(v, &frame, omega, &xi, u, f);
+    let f_o = lost_thrust(&d.alloc.e_inv, &body(&observer_input(d, &f_prod), &s.observer.f_hat));
     let long_steps = s.last_step_ticks >= 3;
-    let loe = torque_estimate(cfg, d, s, g, &f_prod, long_steps);
+    let loe = torque_estimate(cfg, d, s, g, &f_prod, long_steps, body);
     Observed { f_prod, omega, xi, correction, f_o, loe, long_steps }
 }
 
-/// The torque estimate of the loss of effectiveness: from the injection at short steps, from
-/// the step residual at communication steps of 3 Ts and more.
+/// The observer's input (U_phi, U_theta, U_psi, U_T) of the thrusts `f`.
+fn observer_input(d: &Design, f: &Vector4<f64>) -> Vector4<f64> {
+    let w = d.alloc.wrench(f);
+    Vector4::new(w[1], w[2], w[3], w[0])
+}
+
+/// The torque estimate of the loss of effectiveness: from the injection at short steps (in the
+/// body frame, fdi::body_fault), from the step residual at communication steps of 3 Ts and more.
 fn torque_estimate(
     cfg: &Config,
     d: &Design,
@@ -92,6 +101,7 @@ fn torque_estimate(
     g: &Gains,
     f_prod: &Vector4<f64>,
     long_steps: bool,
+    body: impl Fn(&Vector4<f64>, &Vector4<f64>) -> Vector4<f64>,
 ) -> Vector4<f64> {
     if long_steps {
         // At long steps from roll and pitch alone (fdi::torque_loe_rp: the yaw channel's model
@@ -109,13 +119,11 @@ fn torque_estimate(
         // The injection reads the fault as what the input the model assumes leaves
         // unexplained: under the doubted lag it reads it shifted by the difference of the
         // two inputs (the observer's input order U_phi, U_theta, U_psi, U_T).
-        let w = d.alloc.wrench(f_prod);
-        let u_obs = Vector4::new(w[1], w[2], w[3], w[0]);
-        let (fd, wd) = (s.f_prod_doubt, d.alloc.wrench(&s.f_prod_doubt));
-        let u_doubt = Vector4::new(wd[1], wd[2], wd[3], wd[0]);
+        let fd = s.f_prod_doubt;
+        let (u_obs, u_doubt) = (observer_input(d, f_prod), observer_input(d, &fd));
         let f_doubt = s.f_eq + u_obs - u_doubt;
-        let a = torque_loe(&d.alloc.e, &s.f_eq, f_prod, g.rule.cmd_floor);
-        let b = torque_loe(&d.alloc.e, &f_doubt, &fd, g.rule.cmd_floor);
+        let a = torque_loe(&d.alloc.e, &body(&u_obs, &s.f_eq), f_prod, g.rule.cmd_floor);
+        let b = torque_loe(&d.alloc.e, &body(&u_doubt, &f_doubt), &fd, g.rule.cmd_floor);
         a.zip_map(&b, f64::min)
     }
 }
