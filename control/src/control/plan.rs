@@ -15,7 +15,8 @@
 
 use nalgebra::{Quaternion, SVector, UnitQuaternion, Vector3, Vector4};
 
-use quad_model::dynamics::{rigid_body_rhs, rk4};
+use quad_model::aero::Aero;
+use quad_model::dynamics::{rigid_body_rhs_in_air, rk4};
 use quad_model::mixer::wrench;
 use quad_model::motor::lag_towards;
 use quad_model::Vehicle;
@@ -58,6 +59,9 @@ pub struct Rollout<'a> {
     /// the rotors' lag as the controller models it [s] (0: none)
     pub motor_tau: f64,
     pub reaction: bool,
+    /// the drag beyond K4..K6 the controller is told (Config::aero), against the ground velocity
+    /// as the position loop feeds it forward (no wind is known)
+    pub aero: &'a Aero,
     /// the position loop's acceleration with gravity (world) at this point, and its
     /// proportional and derivative gains: in the prediction it changes with the predicted
     /// position and velocity as the loop's would (its integral held)
@@ -201,7 +205,7 @@ impl Rollout<'_> {
                     u[3] -= v.j_m * (v.omega_r(&f) - v.omega_r(&before)) / hs;
                 }
                 let om = v.omega_r(&f);
-                st.x = rk4(|s| rigid_body_rhs(v, &u, om, s), &st.x, hs);
+                st.x = rk4(|s| rigid_body_rhs_in_air(v, self.aero, &Vector3::zeros(), &u, om, s), &st.x, hs);
                 let q = (st.x[6] * st.x[6] + st.x[7] * st.x[7] + st.x[8] * st.x[8] + st.x[9] * st.x[9]).sqrt();
                 for i in 6..10 {
                     st.x[i] /= q;
@@ -290,7 +294,7 @@ pub fn transition(
     // UNTOLD_MARGIN, where the law alone loses vehicles (above it the model's error costs
     // more than the plan gains: at 1.25, 4 to 11 mm deeper and twice the tilt).
     let margin = if p.motor_tau > 0.0 { p.plan_margin } else { p.plan_margin.min(UNTOLD_MARGIN) };
-    let low_margin = 2.0 * p.f_max < margin * mass * v.g;
+    let low_margin = 2.0 * p.f_max < margin * mass * needed_acceleration(cfg, inp, mass);
     if !(d.regime.plans && since < p.plan_window && low_margin && hold <= HOLD_MAX) {
         return raw;
     }
@@ -301,6 +305,7 @@ pub fn transition(
         f_max: p.f_max,
         motor_tau: p.design_lag(),
         reaction: p.rotor_reaction,
+        aero: &p.aero,
         acc: sp.acc,
         kp: g.pos.kp,
         kd: g.pos.kd,
@@ -336,10 +341,24 @@ pub fn transition(
     cmd
 }
 
+/// The acceleration the thrust must give to fly on unaccelerated: g, and against the drag the
+/// controller is told at the measured attitude and ground velocity (a cruise at 8 m/s with the
+/// recommended drag of docs/wind.md needs 1.29 g: a margin of 1.5 over the weight is 1.16 there).
+fn needed_acceleration(cfg: &crate::Config, inp: &crate::Inputs, mass: f64) -> f64 {
+    let g = cfg.vehicle.g;
+    if cfg.aero.is_zero() {
+        return g;
+    }
+    let r = UnitQuaternion::from_euler_angles(inp.euler[0], inp.euler[1], inp.euler[2]);
+    (Vector3::z() * g - cfg.aero.force(&r, &inp.vel) / mass).norm()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::control::spin::SpinWeights;
+
+    const NO_DRAG: Aero = Aero { rotor_drag: Vector3::new(0.0, 0.0, 0.0), parasitic: Vector3::new(0.0, 0.0, 0.0) };
 
     fn rollout<'a>(v: &'a Vehicle, s: &'a Schedule, horizon: f64) -> Rollout<'a> {
         Rollout {
@@ -349,6 +368,7 @@ mod tests {
             f_max: 1.1 * v.m * 1.08 * v.g / 2.0,
             motor_tau: 0.03,
             reaction: true,
+            aero: &NO_DRAG,
             acc: Vector3::new(0.0, 0.0, v.g),
             kp: Vector3::new(4.0, 4.0, 36.0),
             kd: Vector3::new(4.0, 4.0, 12.0),
@@ -359,6 +379,23 @@ mod tests {
             horizon,
             tilted: false,
         }
+    }
+
+    #[test]
+    fn the_thrust_needed_counts_the_drag_the_controller_is_told() {
+        let mut cfg = crate::testing::config();
+        let mut inp = crate::testing::hover();
+        inp.vel = Vector3::new(8.0, 0.0, 0.0);
+        let m = cfg.vehicle.m;
+        // told none: the weight alone, whatever the speed
+        assert_eq!(needed_acceleration(&cfg, &inp, m), cfg.vehicle.g);
+        // the recommended drag (docs/wind.md) at 8 m/s, level: 0.29 * 8 + 0.009 * 64 N against
+        cfg.aero = Aero { rotor_drag: Vector3::new(0.29, 0.29, 0.57), parasitic: Vector3::new(0.009, 0.009, 0.018) };
+        let drag = 0.29 * 8.0 + 0.009 * 64.0;
+        let want = (cfg.vehicle.g.powi(2) + (drag / m).powi(2)).sqrt();
+        assert!((needed_acceleration(&cfg, &inp, m) - want).abs() < 1e-12);
+        // (level, the cruise needs 10 % more than the weight; tilted as it flies, 29 %)
+        assert!(want / cfg.vehicle.g > 1.08, "{}", want / cfg.vehicle.g);
     }
 
     #[test]
