@@ -29,24 +29,19 @@ pub fn euler_rates_from_body<T: Real>(e: &Vector3<T>, w: &Vector3<T>) -> Vector3
 }
 
 /// W(e) of omega = W(e) e' ([`body_from_euler_rates`] as a matrix; W[(2, 2)] is
-/// cos(phi) cos(theta)).
-pub fn euler_rate_matrix(e: &Vector3<f64>) -> Matrix3<f64> {
-    let (sp, cp) = e[0].sin_cos();
-    let (st, ct) = e[1].sin_cos();
-    Matrix3::new(1.0, 0.0, -st, 0.0, cp, sp * ct, 0.0, -sp, cp * ct)
-}
-
-/// The part of the body angular acceleration the Euler rates give by themselves: with
-/// omega = W(e) e', omega' = W(e) e'' + W'(e, e') e', and this is W'(e, e') e'.
-pub fn body_rate_coupling(e: &Vector3<f64>, de: &Vector3<f64>) -> Vector3<f64> {
+/// cos(phi) cos(theta)), and W'(e, e') e', the part of the body angular acceleration the Euler
+/// rates give by themselves (omega' = W e'' + W' e'): both of one sin_cos of each angle.
+pub fn euler_rate_terms(e: &Vector3<f64>, de: &Vector3<f64>) -> (Matrix3<f64>, Vector3<f64>) {
     let (sp, cp) = e[0].sin_cos();
     let (st, ct) = e[1].sin_cos();
     let (dp, dt, ds) = (de[0], de[1], de[2]);
-    Vector3::new(
+    let w = Matrix3::new(1.0, 0.0, -st, 0.0, cp, sp * ct, 0.0, -sp, cp * ct);
+    let coupling = Vector3::new(
         -ct * dt * ds,
         -sp * dp * dt + (cp * ct * dp - sp * st * dt) * ds,
         -cp * dp * dt - (sp * ct * dp + cp * st * dt) * ds,
-    )
+    );
+    (w, coupling)
 }
 
 #[cfg(test)]
@@ -60,8 +55,9 @@ mod tests {
         let h = 1e-6;
         let w = |t: f64| body_from_euler_rates(&(e0 + de * t), &de);
         let numeric = (w(h) - w(-h)) / (2.0 * h);
-        assert!((numeric - body_rate_coupling(&e0, &de)).norm() < 1e-7, "{numeric}");
-        assert!((euler_rate_matrix(&e0) * de - body_from_euler_rates(&e0, &de)).norm() < 1e-15);
+        let (w0, coupling) = euler_rate_terms(&e0, &de);
+        assert!((numeric - coupling).norm() < 1e-7, "{numeric}");
+        assert!((w0 * de - body_from_euler_rates(&e0, &de)).norm() < 1e-15);
     }
 
     #[test]

@@ -395,9 +395,8 @@ pub struct BodyFrame {
 
 impl BodyFrame {
     pub fn new(e: &Vector3<f64>, de: &Vector3<f64>) -> Self {
-        use quad_model::kinematics::{body_rate_coupling, euler_rate_matrix};
-        let w = euler_rate_matrix(e);
-        BodyFrame { w, rates: w * de, coupling: body_rate_coupling(e, de), tilt: w[(2, 2)].max(TILT_FLOOR) }
+        let (w, coupling) = quad_model::kinematics::euler_rate_terms(e, de);
+        BodyFrame { w, rates: w * de, coupling, tilt: w[(2, 2)].max(TILT_FLOOR) }
     }
 }
 
@@ -709,7 +708,7 @@ mod tests {
     #[test]
     fn a_loss_read_in_euler_rates_at_a_tilt_maps_back_to_its_rotor_in_the_body_frame() {
         use quad_model::dynamics::known_accelerations;
-        use quad_model::kinematics::{body_from_euler_rates, body_rate_coupling, euler_rates_from_body};
+        use quad_model::kinematics::{body_from_euler_rates, euler_rate_terms, euler_rates_from_body};
         let v = crate::testing::config().vehicle;
         let a = crate::allocation::Allocation::new(v.l, v.d_over_b()).unwrap();
         let j = v.inertia();
@@ -731,7 +730,7 @@ mod tests {
             let h = j.component_mul(&w) + Vector3::z() * (v.j_m * omega);
             let t3 = Vector3::new(tau[0], tau[1], tau[2]);
             let w_dot = (t3 - w.cross(&h) - v.k_rot.component_mul(&w)).component_div(&j);
-            let eta_dd = euler_rates_from_body(&e, &(w_dot - body_rate_coupling(&e, &de)));
+            let eta_dd = euler_rates_from_body(&e, &(w_dot - euler_rate_terms(&e, &de).1));
             let xi = known_accelerations(&v, &de, omega);
             let read = j.component_mul(&(eta_dd - xi));
             let tilt = e[0].cos() * e[1].cos();
