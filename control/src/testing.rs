@@ -108,3 +108,28 @@ pub fn design() -> &'static Design {
     static DESIGN: OnceLock<Design> = OnceLock::new();
     DESIGN.get_or_init(|| Design::new(&config()).unwrap())
 }
+
+/// What eq. (1)'s Euler-rate observer reads of a rigid body at attitude `e`, Euler rates `de`
+/// and residual rotor speed `omega` under the torques and thrust `tau` (observer order U_phi,
+/// U_theta, U_psi, U_T) when the model assumes `u`: I (e'' - xi) - u, and the thrust row the
+/// vertical force lost.
+pub fn euler_reading(
+    v: &quad_model::Vehicle,
+    e: &Vector3<f64>,
+    de: &Vector3<f64>,
+    omega: f64,
+    tau: &nalgebra::Vector4<f64>,
+    u: &nalgebra::Vector4<f64>,
+) -> nalgebra::Vector4<f64> {
+    use quad_model::dynamics::known_accelerations;
+    use quad_model::kinematics::{body_from_euler_rates, euler_rate_terms, euler_rates_from_body};
+    let j = v.inertia();
+    let w = body_from_euler_rates(e, de);
+    let h = j.component_mul(&w) + Vector3::z() * (v.j_m * omega);
+    let t3 = Vector3::new(tau[0], tau[1], tau[2]);
+    let w_dot = (t3 - w.cross(&h) - v.k_rot.component_mul(&w)).component_div(&j);
+    let eta_dd = euler_rates_from_body(e, &(w_dot - euler_rate_terms(e, de).1));
+    let read = j.component_mul(&(eta_dd - known_accelerations(v, de, omega)));
+    let tilt = e[0].cos() * e[1].cos();
+    nalgebra::Vector4::new(read[0] - u[0], read[1] - u[1], read[2] - u[2], (tau[3] - u[3]) * tilt)
+}

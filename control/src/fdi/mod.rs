@@ -708,10 +708,8 @@ mod tests {
     #[test]
     fn a_loss_read_in_euler_rates_at_a_tilt_maps_back_to_its_rotor_in_the_body_frame() {
         use quad_model::dynamics::known_accelerations;
-        use quad_model::kinematics::{body_from_euler_rates, euler_rate_terms, euler_rates_from_body};
         let v = crate::testing::config().vehicle;
         let a = crate::allocation::Allocation::new(v.l, v.d_over_b()).unwrap();
-        let j = v.inertia();
         // a turbulent cruise's attitude (wind campaign case 955 of seed 606), rotor 3 lost
         let f = Vector4::new(2.4, 2.4, 2.4, 2.4);
         let mut lost = Vector4::zeros();
@@ -724,17 +722,9 @@ mod tests {
             (Vector3::zeros(), Vector3::new(4.0, -3.5, 1.5), 300.0),
             (Vector3::zeros(), Vector3::zeros(), 300.0),
         ] {
-            // the rigid body under tau, and what the Euler-rate observer reads of it:
-            // I (e'' - xi) - u, the thrust row the vertical force lost
-            let w = body_from_euler_rates(&e, &de);
-            let h = j.component_mul(&w) + Vector3::z() * (v.j_m * omega);
-            let t3 = Vector3::new(tau[0], tau[1], tau[2]);
-            let w_dot = (t3 - w.cross(&h) - v.k_rot.component_mul(&w)).component_div(&j);
-            let eta_dd = euler_rates_from_body(&e, &(w_dot - euler_rate_terms(&e, &de).1));
+            // the rigid body under tau, and what the Euler-rate observer reads of it
+            let f_hat = crate::testing::euler_reading(&v, &e, &de, omega, &tau, &u);
             let xi = known_accelerations(&v, &de, omega);
-            let read = j.component_mul(&(eta_dd - xi));
-            let tilt = e[0].cos() * e[1].cos();
-            let f_hat = Vector4::new(read[0] - u[0], read[1] - u[1], read[2] - u[2], (tau[3] - u[3]) * tilt);
             let body = lost_thrust(&a.e_inv, &body_fault(&v, &BodyFrame::new(&e, &de), omega, &xi, &u, &f_hat));
             assert!((body - lost).norm() < 1e-9, "e {e}, de {de}: {body} against {lost}");
             if de == Vector3::zeros() && e == Vector3::zeros() {

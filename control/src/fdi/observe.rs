@@ -9,7 +9,7 @@ use nalgebra::{Vector3, Vector4};
 use quad_model::dynamics::known_accelerations;
 use quad_model::motor::lag_towards;
 
-use super::{body_fault, known_term, lost_thrust, torque_loe, torque_loe_rp, BodyFrame, Correction, V8};
+use super::{body_fault, known_term, lost_thrust, torque_loe, torque_loe_rp, BodyFrame, Correction, StepResidual, V8};
 use crate::config::{Config, Gains};
 use crate::design::Design;
 use crate::io::{Inputs, Sample};
@@ -112,9 +112,12 @@ fn torque_estimate(
         // smaller reading counts.
         let floor = 0.5 * cfg.vehicle.hover_thrust();
         // Each over the thrust its rotor was modelled to give over the step the residual is of.
-        let a = torque_loe_rp(&d.alloc.e, &s.step_est.f_step, &s.step_est.f_mean, floor);
-        let b = torque_loe_rp(&d.alloc.e, &s.step_doubt.f_step, &s.step_doubt.f_mean, floor);
-        a.zip_map(&b, f64::min)
+        // The residual is of eq. (1)'s Euler rows: in the body frame (fdi::body_fault) under
+        // the step's mean input, at this measurement's attitude and rates.
+        let loe = |r: &StepResidual| {
+            torque_loe_rp(&d.alloc.e, &body(&observer_input(d, &r.f_mean), &r.f_step), &r.f_mean, floor)
+        };
+        loe(&s.step_est).zip_map(&loe(&s.step_doubt), f64::min)
     } else {
         // The injection reads the fault as what the input the model assumes leaves
         // unexplained: under the doubted lag it reads it shifted by the difference of the
@@ -188,6 +191,35 @@ pub fn predict(
 mod tests {
     use super::*;
     use crate::testing;
+
+    #[test]
+    fn at_long_steps_the_step_residual_of_a_tilted_turn_reads_the_loss_on_its_rotor() {
+        let cfg = testing::config();
+        let (g, d) = (testing::gains(&cfg), testing::design());
+        let v = &cfg.vehicle;
+        let mut s = State::new(&cfg, &g, &testing::hover());
+        // rotor 3 lost over a step at a turbulent cruise's attitude and rates
+        let (e, de, omega) = (Vector3::new(0.53, -0.31, 1.0), Vector3::new(4.0, -3.5, -1.5), 300.0);
+        let f = Vector4::repeat(2.4);
+        let mut left = f;
+        left[2] = 0.0;
+        let (u, tau) = (observer_input(d, &f), observer_input(d, &left));
+        let read = testing::euler_reading(v, &e, &de, omega, &tau, &u);
+        for r in [&mut s.step_est, &mut s.step_doubt] {
+            (r.f_step, r.f_mean) = (read, f);
+        }
+        let xi = known_accelerations(v, &de, omega);
+        let frame = BodyFrame::new(&e, &de);
+        let body = |u: &Vector4<f64>, f: &Vector4<f64>| body_fault(v, &frame, omega, &xi, u, f);
+        let loe = torque_estimate(&cfg, d, &s, &g, &f, true, body);
+        // (from roll and pitch alone the opposite rotor reads the loss as a gain)
+        assert!((loe - Vector4::new(-1.0, 0.0, 1.0, 0.0)).norm() < 1e-9, "{loe}");
+        // Read in Euler rates the same residual is a partial loss (below the long steps' total
+        // level 0.95: four rotors, not the spin mode) and a healthy rotor reads past
+        // partial_level.
+        let euler = torque_loe_rp(&d.alloc.e, &read, &f, 0.5 * v.hover_thrust());
+        assert!(euler[2] < 0.8 && euler[1] > g.partial.level, "{euler}");
+    }
 
     #[test]
     fn hovering_on_the_modelled_thrust_reads_no_loss() {
