@@ -116,6 +116,12 @@ def test_a_tiny_wind_campaign_gives_the_table_per_speed_band_and_turbulence_leve
             sel = [r for r in rows if r["turbulence"] == lv and f"[{int(float(r['speed'])) // 4 * 4}," in b]
             assert cell["n"] == len(sel) and cell["k"] == sum(int(r["survived"]) for r in sel), (b, lv)
     assert s["false_alarms"] == sum(int(r["false_alarm"]) for r in rows)
+    # the target class per spin-down lag: every feasible still-air or light cruise below 8 m/s once
+    target = [r for r in rows if r["feasible"] == "1" and r["turbulence"] in ("none", "light") and float(r["speed"]) < 8]
+    by = s["target_by_spin_down"]
+    assert list(by)[0] == "[0, 20) ms" and sum(c["n"] for c in by.values()) == len(target)
+    key = "false_alarm" if healthy else "survived"
+    assert sum(c["k"] for c in by.values()) == sum(int(r[key]) for r in target)
     md = (tmp_path / "summary.md").read_text()
     assert "| speed | none | light | moderate | severe |" in md and "| [8, 12) m/s |" in md
     assert json.loads((tmp_path / "summary.json").read_text())["kind"] == ("healthy_wind" if healthy else "wind")

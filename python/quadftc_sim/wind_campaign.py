@@ -45,6 +45,8 @@ W20 = {"none": 0.0, "light": 7.72, "moderate": 15.43, "severe": 23.15}
 CRUISE_Z, MAX_SPEED = 5.0, 12.0
 SPEED_EDGES = [0.0, 4.0, 8.0, 12.0]
 AIRSPEED_EDGES = [0.0, 4.0, 8.0, 12.0, 16.0, 20.0, 25.0, 40.0]
+# The rotors' spin-down lag [s] (the campaign's: up to 2 x 50 ms), for the target class's table.
+SPIN_DOWN_EDGES = [0.0, 0.02, 0.04, 0.06, 0.08, 0.1]
 # The preset "drag" (experiments/catalog.toml), for the feasibility of a cruise.
 ROTOR_DRAG = (0.29, 0.29, 0.57)
 PARASITIC_DRAG = (0.009, 0.009, 0.018)
@@ -249,6 +251,7 @@ def summarise_wind(rows: list[dict], healthy: bool = False) -> dict:
            "on_path_table": _table(ok, _on_path), "false_alarm_table": _table(ok, fa),
            "false_alarms": sum(fa(r) for r in ok), "crashes": sum(int(r["crashed"]) for r in ok), "groups": {}}
     out["false_alarm_rate"] = _rate(ok, fa)
+    out["target_by_spin_down"] = _target_by_spin_down(ok, fa if healthy else surv)
     groups = dict(WIND_GROUPS)
     groups["F_max"] = lambda r: (lambda a, b: (a, f"F_max {b} x hover"))(*band(float(r["f_max_x_hover"]), FMAX_EDGES))
     if healthy:  # no fault: the gust comes at the time the fault would have, four rotors fly
@@ -277,6 +280,22 @@ def _fmt(r: dict) -> str:
     return f"{100 * r['rate']:.1f} % [{100 * r['ci95'][0]:.1f}, {100 * r['ci95'][1]:.1f}] ({r['k']}/{r['n']})"
 
 
+def in_target_class(r) -> bool:
+    """The issue's headline class: a feasible cruise below 8 m/s in still air or light turbulence."""
+    return r["feasible"] == "1" and r["turbulence"] in ("none", "light") and float(r["speed"]) < 8.0
+
+
+def _target_by_spin_down(ok: list[dict], key) -> dict:
+    """{spin-down band in ms: rate of key} over the runs of the target class."""
+    from .campaign import band
+
+    by = {f"{b} ms": [] for b in (band(a, SPIN_DOWN_EDGES, 1e3)[1] for a in SPIN_DOWN_EDGES[:-1])}
+    for r in ok:
+        if in_target_class(r):
+            by.setdefault(band(float(r["motor_tau_down"]), SPIN_DOWN_EDGES, 1e3)[1] + " ms", []).append(r)
+    return {b: _rate(v, key) for b, v in by.items()}
+
+
 def _grid(title: str, t: dict) -> list[str]:
     lines = ["", title, "", "| speed | " + " | ".join(LEVELS) + " |", "|---|" + "---|" * len(LEVELS)]
     return lines + [f"| {b} | " + " | ".join(_fmt(t[b][lv]) for lv in LEVELS) + " |" for b in t]
@@ -297,6 +316,10 @@ def wind_markdown(s: dict) -> str:
     lines += _grid("Survival of the feasible cruises:", s["feasible_survival_table"])
     lines += _grid(f"Holding the path (survived, mean horizontal error over the last 10 s within {ON_PATH:g} m):",
                    s["on_path_table"])
+    what = "false alarms (flagged/runs)" if healthy else "survival (survived/runs)"
+    lines += ["", f"Feasible cruises below 8 m/s in still air and light turbulence, {what}, per spin-down lag:", "",
+              "| spin-down lag | " + ("false alarms" if healthy else "survival") + " |", "|---|---|"]
+    lines += [f"| {b} | {_fmt(v)} |" for b, v in s["target_by_spin_down"].items()]
     lines += ["", "| class | survival, 95 % CI (survived/runs) | false alarms (flagged/runs) |", "|---|---|---|"]
     for g in s["groups"].values():
         lines += [f"| {k} | {_fmt(v['survival'])} | {v['false_alarms']['k']}/{v['false_alarms']['n']} |"
