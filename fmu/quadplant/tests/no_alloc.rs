@@ -3,41 +3,21 @@
 //! scheduled fault is logged from inside the step, every category on) and sensor noise, in the
 //! wind: mean wind, severe turbulence, a gust, drag, and a wind input set before every step.
 
+mod common;
+
+use common::{initializing, set_integer, set_real, vr, OK};
 use quad_testkit::{allocations, Counting};
-use std::ffi::CString;
 
 use fmi2_cs::instance as api;
-use fmi2_cs::{sys, Model};
+use fmi2_cs::sys;
 use quadplant::Plant;
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-fn vr(name: &str) -> u32 {
-    Plant::variables().iter().find(|v| v.name == name).unwrap().vr
-}
-
 #[test]
 fn no_allocation_in_the_plant_step() {
-    const OK: sys::fmi2Status = sys::fmi2Status_fmi2OK;
-    let cb = sys::fmi2CallbackFunctions {
-        logger: Some(fmi_sys::fmi2::logger::callback_logger_handler),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    };
-    let (n, g) = (CString::new("plant").unwrap(), CString::new(fmi2_cs::guid_of::<Plant>()).unwrap());
-    let c = unsafe {
-        api::instantiate::<Plant>(n.as_ptr(), sys::fmi2Type_fmi2CoSimulation, g.as_ptr(), std::ptr::null(), &cb, 0, 1)
-    };
-    assert!(!c.is_null());
-    let set = |name: &str, x: f64| assert_eq!(unsafe { api::set_real::<Plant>(c, &vr(name), 1, &x) }, OK, "{name}");
-    unsafe {
-        assert_eq!(api::setup_experiment::<Plant>(c, 0, 0.0, 0.0, 0, 0.0), OK);
-        assert_eq!(api::enter_initialization_mode::<Plant>(c), OK);
-        assert_eq!(api::set_debug_logging::<Plant>(c, 1, 0, std::ptr::null()), OK);
-    }
+    let c = initializing(sys::fmi2Type_fmi2CoSimulation);
     let wind = [
         ("wind_speed", 5.0),
         ("turbulence_w20", 23.15),
@@ -50,9 +30,9 @@ fn no_allocation_in_the_plant_step() {
         ("motor_tau_down", 0.025),
     ];
     for (name, x) in [("z0", 1.0), ("noise_pos", 1e-3), ("fault_time", 5.0)].into_iter().chain(wind) {
-        set(name, x);
+        set_real(c, name, x);
     }
-    assert_eq!(unsafe { api::set_integer::<Plant>(c, &vr("fault_rotor"), 1, &2) }, OK);
+    set_integer(c, "fault_rotor", 2);
     assert_eq!(unsafe { api::exit_initialization_mode::<Plant>(c) }, OK);
     let cmds = ["F_cmd_1", "F_cmd_2", "F_cmd_3", "F_cmd_4"].map(vr);
     let outs = ["x", "y", "z", "phi", "theta", "psi", "F_2", "wind_at_x", "airspeed"].map(vr);

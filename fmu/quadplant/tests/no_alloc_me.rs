@@ -6,21 +6,17 @@
 //! lag, a gust and a wind input set before every step), and the directional derivative of every
 //! derivative and those outputs along a state and an input at every step.
 
+mod common;
+
+use common::{initializing, set_integer, set_real, vr, OK};
 use quad_testkit::{allocations, Counting};
-use std::ffi::CString;
 
 use fmi2_cs::ffi as api;
-use fmi2_cs::{sys, Model};
+use fmi2_cs::sys;
 use quadplant::Plant;
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
-
-fn vr(name: &str) -> u32 {
-    Plant::variables().iter().find(|v| v.name == name).unwrap().vr
-}
-
-const OK: sys::fmi2Status = sys::fmi2Status_fmi2OK;
 const NX: usize = 18;
 /// The derivatives, in the order of the states.
 const DERS: [&str; NX] = [
@@ -61,24 +57,7 @@ fn event_update(c: sys::fmi2Component) -> sys::fmi2EventInfo {
 
 #[test]
 fn no_allocation_in_the_model_exchange_calls() {
-    let cb = sys::fmi2CallbackFunctions {
-        logger: Some(fmi_sys::fmi2::logger::callback_logger_handler),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    };
-    let (n, g) = (CString::new("plant").unwrap(), CString::new(fmi2_cs::guid_of::<Plant>()).unwrap());
-    let c = unsafe {
-        api::instantiate::<Plant>(n.as_ptr(), sys::fmi2Type_fmi2ModelExchange, g.as_ptr(), std::ptr::null(), &cb, 0, 1)
-    };
-    assert!(!c.is_null());
-    let set = |name: &str, x: f64| assert_eq!(unsafe { api::set_real::<Plant>(c, &vr(name), 1, &x) }, OK, "{name}");
-    unsafe {
-        assert_eq!(api::setup_experiment::<Plant>(c, 0, 0.0, 0.0, 0, 0.0), OK);
-        assert_eq!(api::enter_initialization_mode::<Plant>(c), OK);
-        assert_eq!(api::set_debug_logging::<Plant>(c, 1, 0, std::ptr::null()), OK);
-    }
+    let c = initializing(sys::fmi2Type_fmi2ModelExchange);
     let params = [
         ("z0", 1.0),
         ("noise_pos", 1e-3),
@@ -91,9 +70,9 @@ fn no_allocation_in_the_model_exchange_calls() {
         ("motor_tau_down", 0.025),
     ];
     for (name, x) in params {
-        set(name, x);
+        set_real(c, name, x);
     }
-    assert_eq!(unsafe { api::set_integer::<Plant>(c, &vr("fault_rotor"), 1, &2) }, OK);
+    set_integer(c, "fault_rotor", 2);
     assert_eq!(unsafe { api::exit_initialization_mode::<Plant>(c) }, OK);
     let mut next = event_update(c);
     assert_eq!(unsafe { api::enter_continuous_time_mode::<Plant>(c) }, OK);
@@ -151,25 +130,10 @@ fn no_allocation_in_the_model_exchange_calls() {
 /// allocating.
 #[test]
 fn the_fault_time_event_allocates_nothing() {
-    let cb = sys::fmi2CallbackFunctions {
-        logger: Some(fmi_sys::fmi2::logger::callback_logger_handler),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    };
-    let (n, g) = (CString::new("plant").unwrap(), CString::new(fmi2_cs::guid_of::<Plant>()).unwrap());
-    let c = unsafe {
-        api::instantiate::<Plant>(n.as_ptr(), sys::fmi2Type_fmi2ModelExchange, g.as_ptr(), std::ptr::null(), &cb, 0, 1)
-    };
-    unsafe {
-        assert_eq!(api::setup_experiment::<Plant>(c, 0, 0.0, 0.0, 0, 0.0), OK);
-        assert_eq!(api::enter_initialization_mode::<Plant>(c), OK);
-        assert_eq!(api::set_debug_logging::<Plant>(c, 1, 0, std::ptr::null()), OK);
-        assert_eq!(api::set_real::<Plant>(c, &vr("fault_time"), 1, &0.5), OK);
-        assert_eq!(api::set_integer::<Plant>(c, &vr("fault_rotor"), 1, &2), OK);
-        assert_eq!(api::exit_initialization_mode::<Plant>(c), OK);
-    }
+    let c = initializing(sys::fmi2Type_fmi2ModelExchange);
+    set_real(c, "fault_time", 0.5);
+    set_integer(c, "fault_rotor", 2);
+    assert_eq!(unsafe { api::exit_initialization_mode::<Plant>(c) }, OK);
     let info = event_update(c);
     assert!(info.nextEventTimeDefined != 0 && info.nextEventTime == 0.5);
     unsafe {
