@@ -244,9 +244,7 @@ pub fn test_aarch64() -> R {
     let zig = install_zig().map_err(|e| format!("the aarch64 test needs zig: {e}"))?;
     ensure_rust_target(AARCH64)?;
     ensure_qemu()?;
-    let mut native = cargo();
-    native.args(["build", "--release", "--message-format=json-render-diagnostics", "-p", "fmuhost"]);
-    let native = cargo_artifacts(native)?;
+    let host = crate::host_tool("fmuhost", "fmuhost")?;
     let mut cross = zigbuild(&zig, AARCH64, &root().join("target"));
     cross.args(HOST_PROFILE_CONFIG.iter().flat_map(|kv| ["--config", kv]));
     cross.args(["--profile", HOST_PROFILE, "-p", "fmuhost", "--bin", "fmuhost"]);
@@ -254,7 +252,7 @@ pub fn test_aarch64() -> R {
     let exe = |files: Vec<PathBuf>| {
         files.into_iter().find(|f| f.file_name().is_some_and(|n| n == "fmuhost")).ok_or("cargo built no fmuhost")
     };
-    let (host, arm_exe) = (exe(native)?, exe(cross)?);
+    let arm_exe = exe(cross)?;
     let out = root().join("target/aarch64-test");
     let _ = fs::remove_dir_all(&out);
     let fmus = out.join("fmu");

@@ -9,6 +9,7 @@ use std::fs;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 mod dist;
 mod fmi3;
@@ -32,6 +33,24 @@ const FMUS_READY: &str = "QUADFTC_FMUS_READY";
 /// The cargo profile of the FMUs' binaries ([profile.fmu-release] in Cargo.toml: the release
 /// profile with fat LTO and one codegen unit, which makes them smaller).
 pub const FMU_PROFILE: &str = "fmu-release";
+
+/// Set by `cargo xtask test` once its `cargo test --release --workspace --no-run` has built the
+/// host tools (quadsim, fmuhost: both packages have integration tests) with the workspace's
+/// features: [`host_tool`] then takes them as built. Built alone (`-p quadsim`), a tool resolves
+/// fewer features (no dev-dependency's) and cargo builds every dependency again, two minutes here.
+static WORKSPACE_BUILT: AtomicBool = AtomicBool::new(false);
+
+/// The host release binary `bin` of package `pkg` in target/release: built with `cargo build
+/// --release -p pkg`, or the one the workspace's test build made.
+pub(crate) fn host_tool(pkg: &str, bin: &str) -> R<PathBuf> {
+    if !WORKSPACE_BUILT.load(Ordering::Relaxed) {
+        run(cargo()
+            .args(["build", "--quiet", "--release", "--target-dir"])
+            .arg(fmu_target())
+            .args(["-p", pkg, "--bin", bin]))?;
+    }
+    Ok(fmu_target().join("release").join(bin))
+}
 
 /// Where the packaged build goes: the workspace's target dir.
 fn fmu_target() -> PathBuf {
@@ -221,8 +240,7 @@ pub fn fmu(args: &[String]) -> R {
     let rel = linux::build_x86_64(zig.as_ref(), &crates, &fmu_target())?;
     let arm = if arm { linux::build_aarch64(zig.as_ref(), &crates, &libs, &fmu_target())? } else { vec![] };
     // The same packages cross-built, one DLL each (none with --platform linux64).
-    let pkgs: Vec<_> = FMUS.iter().map(|(p, _, _)| (*p, vec![])).collect();
-    let dlls = if win { win64::build_dlls(&pkgs, &fmu_target())? } else { vec![] };
+    let dlls = if win { win64::build_dlls(&crates, &fmu_target())? } else { vec![] };
     for (i, (_, so, id)) in FMUS.iter().enumerate() {
         run(Command::new(rel.join(format!("{id}-describe"))).arg(&stage))?;
         let path = out.join(format!("{id}.fmu"));
@@ -256,9 +274,8 @@ pub fn fmu(args: &[String]) -> R {
 fn ssp(out: &Path) -> R {
     let stage = out.join("stage/ssp");
     let _ = fs::remove_dir_all(&stage);
-    let mut gen = cargo();
-    gen.args(["run", "--quiet", "--release", "--target-dir"]).arg(fmu_target()).args(["-p", "quadsim", "--"]);
-    gen.args(["ssp", "--catalog", "experiments", "--fmu-dir"]).arg(out);
+    let mut gen = Command::new(host_tool("quadsim", "quadsim")?);
+    gen.current_dir(root()).args(["ssp", "--catalog", "experiments", "--fmu-dir"]).arg(out);
     run(gen.arg(&stage).arg(out.join("OspSystemStructure.xml")))?;
     let path = out.join("quad_system.ssp");
     let f = fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
@@ -280,14 +297,18 @@ fn ssp(out: &Path) -> R {
 }
 
 fn test(extra: &[String]) -> R {
+    // The tests and the host tools first, in one build with the workspace's features (fmi-sys
+    // needs libclang); the FMUs' packaging and the checks below then run those tools as built.
+    ensure_system_deps()?;
+    run(cargo().args(["test", "--release", "--no-run", "--workspace", "--target-dir"]).arg(fmu_target()))?;
+    WORKSPACE_BUILT.store(true, Ordering::Relaxed);
     fmu(&[])?;
     let py = ensure_venv()?;
-    run(cargo().args(["test", "--release", "--workspace"]).env(FMUS_READY, "1"))?;
+    run(cargo().args(["test", "--release", "--workspace", "--target-dir"]).arg(fmu_target()).env(FMUS_READY, "1"))?;
     // The wine tests (after the unit tests, which check the packaged DLLs), then qemu's.
     win64::test()?;
     linux::test_aarch64()?;
-    // The pytest suite compares fmpy with the native driver's CLI.
-    run(cargo().args(["build", "--quiet", "--release", "-p", "quadsim"]))?;
+    // The pytest suite compares fmpy with the native driver's CLI (target/release/quadsim).
     let mut pytest = Command::new(&py);
     pytest.current_dir(root()).args(["-m", "pytest", "tests", "-q", "-n", "2", "-p", "no:cacheprovider"]).args(extra);
     run(&mut pytest)
@@ -296,11 +317,11 @@ fn test(extra: &[String]) -> R {
 fn demo(args: &[String]) -> R {
     fmu(&[])?;
     let py = ensure_venv()?;
-    run(cargo().args(["build", "--quiet", "--release", "-p", "quadsim"]))?;
+    let quadsim = host_tool("quadsim", "quadsim")?;
     let out = root().join("target/demo");
     fs::create_dir_all(&out).map_err(|e| e.to_string())?;
     // The experiments through the native driver (progress on stderr, the table on stdout).
-    let table = Command::new(root().join("target/release/quadsim"))
+    let table = Command::new(quadsim)
         .current_dir(root())
         .args(["--fmu-dir", "target/fmu", "--out", "target/demo"])
         .args(args)

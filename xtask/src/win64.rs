@@ -215,22 +215,24 @@ fn artifact_files(json_lines: &str) -> Vec<PathBuf> {
     files
 }
 
-/// Cross-builds each (package, extra cargo args) as a cdylib into `target_dir`, one build per
-/// package (as for linux64), and returns the DLLs in the same order.
-pub fn build_dlls(pkgs: &[(&str, Vec<String>)], target_dir: &Path) -> R<Vec<PathBuf>> {
+/// Cross-builds the packages' cdylibs into `target_dir` in one cargo build (as for linux64: one
+/// feature resolution, and the fat-LTO links run side by side), and returns the DLLs in the order
+/// of `pkgs`.
+pub fn build_dlls(pkgs: &[&str], target_dir: &Path) -> R<Vec<PathBuf>> {
     ensure_tools(false)?;
-    let mut dlls = vec![];
-    for (p, extra) in pkgs {
-        let mut c = cross_build(crate::FMU_PROFILE)?;
-        c.args(["--lib", "-p", p]).arg("--target-dir").arg(target_dir).args(extra);
-        let want = format!("{}.dll", p.replace('-', "_"));
-        let dll = cargo_artifacts(c)?
-            .into_iter()
-            .find(|f| f.file_name().is_some_and(|n| n.to_string_lossy() == want))
-            .ok_or_else(|| format!("cargo built no {want} for {p}"))?;
-        dlls.push(dll);
-    }
-    Ok(dlls)
+    let mut c = cross_build(crate::FMU_PROFILE)?;
+    c.arg("--lib").args(pkgs.iter().flat_map(|p| ["-p", p])).arg("--target-dir").arg(target_dir);
+    let built = cargo_artifacts(c)?;
+    pkgs.iter()
+        .map(|p| {
+            let want = format!("{}.dll", p.replace('-', "_"));
+            built
+                .iter()
+                .find(|f| f.file_name().is_some_and(|n| n.to_string_lossy() == want))
+                .cloned()
+                .ok_or_else(|| format!("cargo built no {want} for {p}"))
+        })
+        .collect()
 }
 
 /// A stripped copy of a built library in `dir`, for the FMU: the copy under target/ keeps its
@@ -332,18 +334,14 @@ impl Wine {
 pub fn test() -> R {
     let t0 = Instant::now();
     ensure_tools(true)?;
-    let native = cargo_artifacts({
-        let mut c = cargo();
-        c.args(["build", "--release", "--message-format=json-render-diagnostics", "-p", "fmuhost"]);
-        c
-    })?;
+    let host = crate::host_tool("fmuhost", "fmuhost")?;
     let mut c = cross_build(HOST_PROFILE)?;
     c.args(["-p", "fmuhost"]);
     let cross = cargo_artifacts(c)?;
     let exe = |files: Vec<PathBuf>, name: &str| {
         files.into_iter().find(|f| f.file_name().is_some_and(|n| n == name)).ok_or(format!("cargo built no {name}"))
     };
-    let (host, host_exe) = (exe(native, "fmuhost")?, exe(cross, "fmuhost.exe")?);
+    let host_exe = exe(cross, "fmuhost.exe")?;
     let wine = Wine::setup(&root().join("target/wine64"))?;
     let built = t0.elapsed();
     // Not target/<profile>: cargo keeps that profile's build scripts and proc macros there.
