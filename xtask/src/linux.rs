@@ -14,9 +14,9 @@
 //! host fmuhost, cross-built for aarch64, under qemu-aarch64 against those libraries, and compares
 //! its closed loops of Scenario 1 with the native run's.
 //!
-//! main.rs calls in: fmu(args) `platforms(args)` (`--platform linux`: both Linux machines),
-//! `build_x86_64(..)` instead of the host build and, unless `--platform linux64`,
-//! `build_aarch64(..)`; test() `test_aarch64()`; `cargo xtask aarch64test` alone.
+//! main.rs calls in: fmu(args) `platforms(args)` (`--platform linux`: both Linux machines) and
+//! `build(..)` instead of the host build (aarch64 too unless `--platform linux64`); test()
+//! `test_aarch64()`; `cargo xtask aarch64test` alone.
 
 use std::fs;
 use std::io::{Read, Write};
@@ -127,7 +127,7 @@ pub fn zig() -> Option<Zig> {
 /// working directory when it lies below it, and cargo-zigbuild hands that relative path to
 /// bindgen (fmi-sys), which runs elsewhere: so cargo runs from an empty folder of its own beside
 /// the zig install, never above it (a checkout under /tmp made /tmp such an ancestor).
-fn zigbuild(zig: &Zig, target: &str, target_dir: &Path) -> Command {
+fn zigbuild(zig: &Zig, targets: &[&str], target_dir: &Path) -> Command {
     let mut c = Command::new(&zig.zigbuild);
     let cwd = target_dir.join("tools/zig-run");
     let _ = std::fs::create_dir_all(&cwd);
@@ -136,52 +136,59 @@ fn zigbuild(zig: &Zig, target: &str, target_dir: &Path) -> Command {
         c.env("CARGO", cargo);
     }
     c.arg("zigbuild").arg("--manifest-path").arg(root().join("Cargo.toml"));
-    c.args(["--target", &format!("{target}.{GLIBC}"), "--message-format=json-render-diagnostics"]);
+    for t in targets {
+        c.args(["--target", &format!("{t}.{GLIBC}")]);
+    }
+    c.arg("--message-format=json-render-diagnostics");
     c.arg("--target-dir").arg(target_dir);
     c
 }
 
-/// Builds the packages (libraries and describe binaries) for x86_64 against glibc 2.17 and
-/// returns the folder of the FMU_PROFILE build; with no zig, the host build's folder.
-pub fn build_x86_64(zig: Option<&Zig>, pkgs: &[&str], target_dir: &Path) -> R<PathBuf> {
+/// Builds the packages for Linux against glibc 2.17: their libraries for x86_64 and (with `arm`)
+/// aarch64 in one cargo build, so that the two fat-LTO links of each library run side by side,
+/// then the describe binaries for x86_64. Returns the folder of the x86_64 FMU_PROFILE build and
+/// the aarch64 files `libs` names (e.g. libquadftc.so) in the same order. With no zig: the host
+/// build's folder, and no aarch64.
+pub fn build(
+    zig: Option<&Zig>,
+    pkgs: &[&str],
+    libs: &[&str],
+    arm: bool,
+    target_dir: &Path,
+) -> R<(PathBuf, Vec<PathBuf>)> {
     let t0 = Instant::now();
-    let rel = match zig {
-        Some(zig) => {
-            let mut c = zigbuild(zig, X86_64, target_dir);
-            c.args(["--profile", FMU_PROFILE]).args(pkgs.iter().flat_map(|p| ["-p", p]));
-            cargo_artifacts(c)?;
-            target_dir.join(X86_64).join(FMU_PROFILE)
-        }
-        None => {
-            let mut c = cargo();
-            c.args(["build", "--profile", FMU_PROFILE, "--target-dir"]).arg(target_dir);
-            run(c.args(pkgs.iter().flat_map(|p| ["-p", p])))?;
-            target_dir.join(FMU_PROFILE)
-        }
+    let p = || pkgs.iter().flat_map(|p| ["-p", p]);
+    let Some(zig) = zig else {
+        let mut c = cargo();
+        c.args(["build", "--profile", FMU_PROFILE, "--target-dir"]).arg(target_dir);
+        run(c.args(p()))?;
+        return Ok((target_dir.join(FMU_PROFILE), vec![]));
     };
-    eprintln!("xtask: linux x86_64 build in {:.0} s", t0.elapsed().as_secs_f64());
-    Ok(rel)
-}
-
-/// Cross-builds the packages' libraries for aarch64 (glibc 2.17); returns the files `libs`
-/// names (e.g. libquadftc.so) in the same order, or none without zig.
-pub fn build_aarch64(zig: Option<&Zig>, pkgs: &[&str], libs: &[&str], target_dir: &Path) -> R<Vec<PathBuf>> {
-    let Some(zig) = zig else { return Ok(vec![]) };
-    let t0 = Instant::now();
-    ensure_rust_target(AARCH64)?;
-    let mut c = zigbuild(zig, AARCH64, target_dir);
-    c.args(["--profile", FMU_PROFILE, "--lib"]).args(pkgs.iter().flat_map(|p| ["-p", p]));
-    let built = cargo_artifacts(c)?;
+    let targets: &[&str] = if arm { &[X86_64, AARCH64] } else { &[X86_64] };
+    if arm {
+        ensure_rust_target(AARCH64)?;
+    }
+    let mut c = zigbuild(zig, targets, target_dir);
+    let built = cargo_artifacts({
+        c.args(["--profile", FMU_PROFILE, "--lib"]).args(p());
+        c
+    })?;
+    let mut bins = zigbuild(zig, &[X86_64], target_dir);
+    cargo_artifacts({
+        bins.args(["--profile", FMU_PROFILE, "--bins"]).args(p());
+        bins
+    })?;
+    let arm_dir = target_dir.join(AARCH64).join(FMU_PROFILE);
     let find = |lib: &&str| {
         built
             .iter()
-            .find(|f| f.file_name().is_some_and(|n| n == *lib))
+            .find(|f| f.file_name().is_some_and(|n| n == *lib) && f.starts_with(&arm_dir))
             .cloned()
             .ok_or_else(|| format!("cargo built no {lib} for {AARCH64}"))
     };
-    let r = libs.iter().map(find).collect();
-    eprintln!("xtask: linux aarch64 build in {:.0} s", t0.elapsed().as_secs_f64());
-    r
+    let arm_libs = if arm { libs.iter().map(find).collect::<R<Vec<_>>>()? } else { vec![] };
+    eprintln!("xtask: linux build ({}) in {:.0} s", targets.join(", "), t0.elapsed().as_secs_f64());
+    Ok((target_dir.join(X86_64).join(FMU_PROFILE), arm_libs))
 }
 
 fn ensure_qemu() -> R {
@@ -245,7 +252,7 @@ pub fn test_aarch64() -> R {
     ensure_rust_target(AARCH64)?;
     ensure_qemu()?;
     let host = crate::host_tool("fmuhost", "fmuhost")?;
-    let mut cross = zigbuild(&zig, AARCH64, &root().join("target"));
+    let mut cross = zigbuild(&zig, &[AARCH64], &root().join("target"));
     cross.args(HOST_PROFILE_CONFIG.iter().flat_map(|kv| ["--config", kv]));
     cross.args(["--profile", HOST_PROFILE, "-p", "fmuhost", "--bin", "fmuhost"]);
     let cross = cargo_artifacts(cross)?;

@@ -237,8 +237,7 @@ pub fn fmu(args: &[String]) -> R {
     // Linux: glibc 2.17 with zig (the host build without it); aarch64 unless --platform linux64.
     let zig = linux::zig();
     let (crates, libs): (Vec<_>, Vec<_>) = FMUS.iter().map(|f| (f.0, f.1)).unzip();
-    let rel = linux::build_x86_64(zig.as_ref(), &crates, &fmu_target())?;
-    let arm = if arm { linux::build_aarch64(zig.as_ref(), &crates, &libs, &fmu_target())? } else { vec![] };
+    let (rel, arm) = linux::build(zig.as_ref(), &crates, &libs, arm, &fmu_target())?;
     // The same packages cross-built, one DLL each (none with --platform linux64).
     let dlls = if win { win64::build_dlls(&crates, &fmu_target())? } else { vec![] };
     for (i, (_, so, id)) in FMUS.iter().enumerate() {
