@@ -1,11 +1,15 @@
 //! The C-boundary plumbing both standards share, and the only module of the core with unsafe
 //! code: an instance behind an opaque pointer (fmi2Component, fmi3Instance) with a tag that
-//! recognises the runtime's own instances, and the conversion of C strings and (pointer,
-//! length) pairs. Each standard's ffi module calls these with its C types; no panic unwinds out
-//! of them.
+//! recognises the runtime's own instances, the conversion of C strings and (pointer, length)
+//! pairs, and the calls both standards have with one meaning ([`Call`]), written once. Each
+//! standard's ffi module calls these with its C types; no panic unwinds out of them.
 
 use std::ffi::{c_char, c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use crate::instance::{Error, FmuState, Instance};
+use crate::model::Model;
+use crate::states::{Call, Dialect};
 
 /// What the opaque pointer points to: a tag (one per standard), then the instance.
 #[repr(C)]
@@ -136,6 +140,349 @@ pub unsafe fn category_names<'a>(cats: *const *const c_char, n: usize) -> Result
         names.push(s.ok_or_else(|| format!("category {i} is NULL or not UTF-8"))?);
     }
     Ok(names)
+}
+
+// ---------------------------------------------------------------------------------------------
+// The calls both standards share ([`Call`]), written once over the core's instance; each
+// standard's ffi module forwards to them with [`shared_calls!`]. An FMU state handle is a
+// `*mut c_void` in both (fmi2FMUstate, fmi3FMUState): the address of a state the instance
+// holds, looked up and never dereferenced. A NULL argument is an error of the call's guard,
+// logged under the standard's name of the function.
+
+type Handle = *mut c_void;
+
+fn handle<D: Dialect>(s: Handle) -> Result<FmuState, String> {
+    FmuState::from_addr(s as usize).ok_or_else(|| format!("{} is NULL", D::FMU_STATE))
+}
+
+/// A standard's C Boolean: fmi2Boolean (an int, fmi2True = 1) or fmi3Boolean (a bool).
+pub trait CBoolean: Copy + From<bool> {
+    fn is_true(self) -> bool;
+}
+impl CBoolean for i32 {
+    fn is_true(self) -> bool {
+        self != 0
+    }
+}
+impl CBoolean for bool {
+    fn is_true(self) -> bool {
+        self
+    }
+}
+
+/// SetDebugLogging with the importer's `n` category names (none: every category).
+///
+/// # Safety
+/// Non-NULL `cats` points to `n` pointers, each NULL or a NUL-terminated string.
+pub unsafe fn set_debug_logging<M: Model, D: Dialect>(
+    inst: &mut Instance<M, D>,
+    on: bool,
+    n: usize,
+    cats: *const *const c_char,
+) -> Result<(), Error> {
+    inst.call(Call::SetDebugLogging, |c| {
+        // SAFETY: the caller's contract.
+        let names = unsafe { category_names(cats, n)? };
+        c.logger.set_debug_logging(on, &names)
+    })
+}
+
+/// GetFMUState: a new state, or the one `*s` names overwritten.
+///
+/// # Safety
+/// `s` is NULL or points to a handle, writable.
+pub unsafe fn get_fmu_state<M: Model, D: Dialect>(inst: &mut Instance<M, D>, s: *mut Handle) -> Result<(), Error> {
+    inst.call(Call::GetFmuState, |c| {
+        if s.is_null() {
+            return Err(format!("the {} pointer is NULL", D::FMU_STATE));
+        }
+        // SAFETY: `s` is non-NULL and points to a writable handle (the caller's contract).
+        unsafe {
+            let h = c.get_fmu_state(FmuState::from_addr(*s as usize))?;
+            *s = h.addr() as Handle;
+        }
+        Ok(())
+    })
+}
+
+/// SetFMUState.
+pub fn set_fmu_state<M: Model, D: Dialect>(inst: &mut Instance<M, D>, s: Handle) -> Result<(), Error> {
+    inst.call(Call::SetFmuState, |c| c.set_fmu_state(handle::<D>(s)?))
+}
+
+/// FreeFMUState: a NULL pointer or handle is ignored, as both standards say; `*s` is NULL after.
+///
+/// # Safety
+/// `s` is NULL or points to a handle, writable.
+pub unsafe fn free_fmu_state<M: Model, D: Dialect>(inst: &mut Instance<M, D>, s: *mut Handle) -> Result<(), Error> {
+    // SAFETY: a non-NULL `s` points to a writable handle (the caller's contract).
+    unsafe {
+        let h = if s.is_null() { None } else { FmuState::from_addr(*s as usize) };
+        inst.call(Call::FreeFmuState, |c| c.free_fmu_state(h))?;
+        if !s.is_null() {
+            *s = std::ptr::null_mut();
+        }
+    }
+    Ok(())
+}
+
+/// SerializedFMUStateSize.
+///
+/// # Safety
+/// `size` is NULL or writable.
+pub unsafe fn serialized_fmu_state_size<M: Model, D: Dialect>(
+    inst: &mut Instance<M, D>,
+    s: Handle,
+    size: *mut usize,
+) -> Result<(), Error> {
+    inst.call(Call::SerializedFmuStateSize, |c| {
+        let h = handle::<D>(s)?;
+        if size.is_null() {
+            return Err("size is NULL".into());
+        }
+        let n = c.serialize_fmu_state(h)?.len();
+        // SAFETY: `size` is non-NULL and writable (the caller's contract).
+        unsafe { *size = n };
+        Ok(())
+    })
+}
+
+/// SerializeFMUState into the importer's buffer of `size` bytes.
+///
+/// # Safety
+/// `buf` is NULL or holds `size` writable bytes.
+pub unsafe fn serialize_fmu_state<M: Model, D: Dialect>(
+    inst: &mut Instance<M, D>,
+    s: Handle,
+    buf: *mut u8,
+    size: usize,
+) -> Result<(), Error> {
+    inst.call(Call::SerializeFmuState, |c| {
+        let h = handle::<D>(s)?;
+        // SAFETY: a non-NULL `buf` holds `size` writable bytes (the caller's contract).
+        let out = (!buf.is_null() && size > 0).then(|| unsafe { std::slice::from_raw_parts_mut(buf, size) });
+        c.serialize_into(h, out, size)
+    })
+}
+
+/// DeserializeFMUState: a new state of this instance, checked by the core.
+///
+/// # Safety
+/// `buf` is NULL or holds `size` bytes; `s` is NULL or writable.
+pub unsafe fn deserialize_fmu_state<M: Model, D: Dialect>(
+    inst: &mut Instance<M, D>,
+    buf: *const u8,
+    size: usize,
+    s: *mut Handle,
+) -> Result<(), Error> {
+    inst.call(Call::DeserializeFmuState, |c| {
+        if s.is_null() {
+            return Err(format!("the {} pointer is NULL", D::FMU_STATE));
+        }
+        // SAFETY: `buf` holds `size` bytes and `s` is writable (the caller's contract).
+        unsafe {
+            let h = c.deserialize_fmu_state(slice(buf, size, "serializedState")?)?;
+            *s = h.addr() as Handle;
+        }
+        Ok(())
+    })
+}
+
+/// CompletedIntegratorStep: the two flags in the standard's Boolean `B`.
+///
+/// # Safety
+/// `enter_event_mode` and `terminate` are NULL or writable.
+pub unsafe fn completed_integrator_step<M: Model, D: Dialect, B: CBoolean>(
+    inst: &mut Instance<M, D>,
+    enter_event_mode: *mut B,
+    terminate: *mut B,
+) -> Result<(), Error> {
+    inst.call(Call::CompletedIntegratorStep, |c| {
+        if enter_event_mode.is_null() || terminate.is_null() {
+            return Err("enterEventMode or terminateSimulation is NULL".into());
+        }
+        let e = c.completed_integrator_step()?;
+        // SAFETY: both are non-NULL and writable (the caller's contract).
+        unsafe {
+            *enter_event_mode = B::from(e.enter_event_mode);
+            *terminate = B::from(e.terminate_simulation);
+        }
+        Ok(())
+    })
+}
+
+/// SetContinuousStates.
+///
+/// # Safety
+/// Non-NULL `x` points to `n` values.
+pub unsafe fn set_continuous_states<M: Model, D: Dialect>(
+    inst: &mut Instance<M, D>,
+    x: *const f64,
+    n: usize,
+) -> Result<(), Error> {
+    let what = inst.named(Call::SetContinuousStates).arrays[0];
+    // SAFETY: the caller's contract.
+    inst.call(Call::SetContinuousStates, |c| c.set_continuous_states(unsafe { slice(x, n, what)? }))
+}
+
+/// The vectors Model Exchange reads (`call`: GetDerivatives, GetEventIndicators,
+/// GetContinuousStates or GetNominals), written into `x`.
+///
+/// # Safety
+/// Non-NULL `x` points to `n` writable values.
+pub unsafe fn get_vector<M: Model, D: Dialect>(
+    inst: &mut Instance<M, D>,
+    call: Call,
+    x: *mut f64,
+    n: usize,
+) -> Result<(), Error> {
+    let what = inst.named(call).arrays[0];
+    inst.call(call, |c| {
+        // SAFETY: the caller's contract.
+        let out = unsafe { slice_mut(x, n, what)? };
+        match call {
+            Call::GetDerivatives => c.get_derivatives(out),
+            Call::GetEventIndicators => c.get_event_indicators(out),
+            Call::GetContinuousStates => c.get_continuous_states(out),
+            _ => c.get_nominals(out),
+        }
+    })
+}
+
+/// One (pointer, count) argument pair of the C signature.
+pub type Array<P> = (P, usize);
+
+/// GetDirectionalDerivative (`call`), or GetAdjointDerivative: sensitivity = J seed or J^T seed
+/// (crate::jacobian), with the arrays of unknowns, knowns, seed and sensitivity.
+///
+/// # Safety
+/// Each non-NULL pointer points to as many elements as its count says; `sensitivity` writable.
+pub unsafe fn partial_derivatives<M: Model, D: Dialect>(
+    inst: &mut Instance<M, D>,
+    call: Call,
+    (unknowns, knowns): (Array<*const u32>, Array<*const u32>),
+    (seed, sensitivity): (Array<*const f64>, Array<*mut f64>),
+) -> Result<(), Error> {
+    let n = inst.named(call).arrays;
+    let names = [n[0], n[1], n[2], n[3]];
+    inst.call(call, |c| {
+        // SAFETY: the caller's contract.
+        let (u, k, s, out) = unsafe { partial_arrays(unknowns, knowns, seed, sensitivity, names)? };
+        if call == Call::GetAdjointDerivative {
+            c.adjoint_derivative(u, k, s, out)
+        } else {
+            c.directional_derivative(u, k, s, out)
+        }
+    })
+}
+
+/// Declares, in a standard's ffi module, its forwards of the shared calls to the functions
+/// above: `pub unsafe fn get_fmu_state<M: Model>(c, s) -> status` and the others, each through
+/// the module's `with` (NULL, a foreign pointer, a panic) on the instance's `core`, mapped by the
+/// module's `status`. `$byte` is the standard's byte type, `$bool` its Boolean.
+#[macro_export]
+macro_rules! shared_calls {
+    ($inst:ty => $status:ty; byte: $byte:ty, boolean: $bool:ty) => {
+        /// # Safety
+        /// See `with`; `cats` is NULL or points to `n` strings.
+        pub unsafe fn set_debug_logging<M: Model>(
+            c: $inst,
+            on: $bool,
+            n: usize,
+            cats: *const *const ::std::ffi::c_char,
+        ) -> $status {
+            use $crate::ffi::CBoolean as _;
+            // SAFETY: the caller's contract.
+            unsafe { with::<M>(c, |inst| status($crate::ffi::set_debug_logging(&mut inst.core, on.is_true(), n, cats))) }
+        }
+        /// # Safety
+        /// See `with`; `s` is NULL or points to an FMU state handle.
+        pub unsafe fn get_fmu_state<M: Model>(c: $inst, s: *mut *mut ::std::ffi::c_void) -> $status {
+            // SAFETY: the caller's contract.
+            unsafe { with::<M>(c, |inst| status($crate::ffi::get_fmu_state(&mut inst.core, s))) }
+        }
+        /// # Safety
+        /// See `with`.
+        pub unsafe fn set_fmu_state<M: Model>(c: $inst, s: *mut ::std::ffi::c_void) -> $status {
+            // SAFETY: the caller's contract.
+            unsafe { with::<M>(c, |inst| status($crate::ffi::set_fmu_state(&mut inst.core, s))) }
+        }
+        /// # Safety
+        /// See `with`; `s` is NULL or points to an FMU state handle.
+        pub unsafe fn free_fmu_state<M: Model>(c: $inst, s: *mut *mut ::std::ffi::c_void) -> $status {
+            // SAFETY: the caller's contract.
+            unsafe { with::<M>(c, |inst| status($crate::ffi::free_fmu_state(&mut inst.core, s))) }
+        }
+        /// # Safety
+        /// See `with`; `size` is NULL or writable.
+        pub unsafe fn serialized_fmu_state_size<M: Model>(
+            c: $inst,
+            s: *mut ::std::ffi::c_void,
+            size: *mut usize,
+        ) -> $status {
+            // SAFETY: the caller's contract.
+            unsafe { with::<M>(c, |inst| status($crate::ffi::serialized_fmu_state_size(&mut inst.core, s, size))) }
+        }
+        /// # Safety
+        /// See `with`; `buf` is NULL or holds `size` writable bytes.
+        pub unsafe fn serialize_fmu_state<M: Model>(
+            c: $inst,
+            s: *mut ::std::ffi::c_void,
+            buf: *mut $byte,
+            size: usize,
+        ) -> $status {
+            // SAFETY: the caller's contract.
+            unsafe { with::<M>(c, |inst| status($crate::ffi::serialize_fmu_state(&mut inst.core, s, buf.cast(), size))) }
+        }
+        /// # Safety
+        /// See `with`; `buf` is NULL or holds `size` bytes; `s` is NULL or writable.
+        pub unsafe fn deserialize_fmu_state<M: Model>(
+            c: $inst,
+            buf: *const $byte,
+            size: usize,
+            s: *mut *mut ::std::ffi::c_void,
+        ) -> $status {
+            // SAFETY: the caller's contract.
+            unsafe {
+                with::<M>(c, |inst| status($crate::ffi::deserialize_fmu_state(&mut inst.core, buf.cast(), size, s)))
+            }
+        }
+        /// # Safety
+        /// See `with`; the two flags are NULL or writable.
+        pub unsafe fn completed_integrator_step<M: Model>(
+            c: $inst,
+            _no_set_fmu_state_prior: $bool,
+            enter_event_mode: *mut $bool,
+            terminate: *mut $bool,
+        ) -> $status {
+            // SAFETY: the caller's contract.
+            unsafe {
+                with::<M>(c, |inst| {
+                    status($crate::ffi::completed_integrator_step(&mut inst.core, enter_event_mode, terminate))
+                })
+            }
+        }
+        /// # Safety
+        /// See `with`; `x` points to `n` values.
+        pub unsafe fn set_continuous_states<M: Model>(c: $inst, x: *const f64, n: usize) -> $status {
+            // SAFETY: the caller's contract.
+            unsafe { with::<M>(c, |inst| status($crate::ffi::set_continuous_states(&mut inst.core, x, n))) }
+        }
+        $crate::shared_calls!(@vector $inst => $status; get_derivatives GetDerivatives);
+        $crate::shared_calls!(@vector $inst => $status; get_event_indicators GetEventIndicators);
+        $crate::shared_calls!(@vector $inst => $status; get_continuous_states GetContinuousStates);
+        $crate::shared_calls!(@vector $inst => $status; get_nominals_of_continuous_states GetNominals);
+    };
+    (@vector $inst:ty => $status:ty; $name:ident $call:ident) => {
+        /// # Safety
+        /// See `with`; `x` points to `n` writable values.
+        pub unsafe fn $name<M: Model>(c: $inst, x: *mut f64, n: usize) -> $status {
+            // SAFETY: the caller's contract.
+            unsafe {
+                with::<M>(c, |inst| status($crate::ffi::get_vector(&mut inst.core, $crate::Call::$call, x, n)))
+            }
+        }
+    };
 }
 
 /// Declares the exported `extern "C"` entry points of a standard, each a forward to its ffi

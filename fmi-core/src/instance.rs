@@ -18,7 +18,7 @@ use crate::fmt::{Num, Time};
 use crate::logging::{Category, Level, Log, Logger};
 use crate::model::{Causality, Initial, Model, Start, Store, Type, Variability, Variable};
 use crate::snapshot;
-use crate::states::{Dialect, State};
+use crate::states::{Call, Dialect, Named, State};
 
 /// The tolerance of the stopTime check: 1e-9 x max(1, |t|). The check of
 /// currentCommunicationPoint does not use it: see [`TC_REL_TOL`].
@@ -354,6 +354,17 @@ impl<M: Model, D: Dialect> Instance<M, D> {
 
     // -----------------------------------------------------------------------------------------
     // The guard
+
+    /// The standard's words for the shared call `c` ([`Dialect::call`]).
+    pub fn named(&self, c: Call) -> Named<D::Func> {
+        D::call(c, M::model_exchange().is_some())
+    }
+
+    /// `body` under the guard of the standard's function for the shared call `c`.
+    pub fn call<T>(&mut self, c: Call, body: impl FnOnce(&mut Self) -> Body<T>) -> Result<T, Error> {
+        let n = self.named(c);
+        self.guarded(n.func, n.name, body)
+    }
 
     /// The one guard of every function with an instance: the standard's call-sequence table,
     /// then `body` under catch_unwind. An error (returned or a caught panic) is logged as

@@ -5,8 +5,9 @@
 //! value reference, the [`Instance`] with its one guard over a standard's call-sequence table
 //! ([`Dialect`]), the checks of setters, steps and restored FMU states, the serialized state
 //! format, logging, the number format of log lines ([`fmt`]), and the modelDescription.xml
-//! skeleton, and the C-boundary plumbing both standards' ffi modules use ([`ffi`], the core's
-//! only unsafe code).
+//! skeleton, the C-boundary plumbing both standards' ffi modules use ([`ffi`], the core's only
+//! unsafe code), and the calls both standards share ([`Call`]), whose C boundary ([`ffi`]) and
+//! safe API ([`Shared`]) are written once.
 //!
 //! Argument rules of every standard (each refusal is an error with a log line "<function>:
 //! <argument> = <value> ...", checked before anything changes):
@@ -42,6 +43,8 @@ pub mod me;
 #[deny(unsafe_code)]
 pub mod model;
 #[deny(unsafe_code)]
+pub mod shared;
+#[deny(unsafe_code)]
 pub mod snapshot;
 #[deny(unsafe_code)]
 pub mod states;
@@ -60,7 +63,8 @@ pub use model::{
     concat3, Causality, DependencyKind, Enumeration, Initial, Item, Model, ModelError, ModelInfo, Start, Store,
     Terminal, Type, Variability, Variable,
 };
-pub use states::{Dialect, State};
+pub use shared::Shared;
+pub use states::{Call, Dialect, Named, State};
 
 /// The GUID (FMI 2.0) and instantiationToken (FMI 3.0): a UUID (v5) of the model identifier and
 /// the whole variable table (names, value references, types, causality, variability, start

@@ -77,6 +77,37 @@ impl<'de> Deserialize<'de> for State {
     }
 }
 
+/// The calls both standards have with one meaning and one C shape but for their types: their
+/// C-boundary functions are written once ([`crate::ffi`]), and each standard's [`Dialect`] names
+/// them ([`Named`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Call {
+    SetDebugLogging,
+    GetFmuState,
+    SetFmuState,
+    FreeFmuState,
+    SerializedFmuStateSize,
+    SerializeFmuState,
+    DeserializeFmuState,
+    CompletedIntegratorStep,
+    SetContinuousStates,
+    GetDerivatives,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetNominals,
+    GetDirectionalDerivative,
+    GetAdjointDerivative,
+}
+
+/// A standard's words for a [`Call`]: its table's cell, its function's name, and the names its
+/// signature gives the array arguments (a Model Exchange vector; the partial derivatives' four).
+#[derive(Clone, Copy, Debug)]
+pub struct Named<F> {
+    pub func: F,
+    pub name: &'static str,
+    pub arrays: &'static [&'static str],
+}
+
 /// What a standard (FMI 2.0 or 3.0) gives the core: its call-sequence table and its words.
 pub trait Dialect: Send + 'static {
     /// The standard's functions, as its table groups them.
@@ -93,6 +124,9 @@ pub trait Dialect: Send + 'static {
     const FMU_STATE: &'static str;
     /// The standard's names of the base types Real, Integer, Boolean, String.
     const TYPE_NAMES: [&'static str; 4];
+    /// The standard's words for the shared call `c`, for a model with (`model_exchange`) or
+    /// without a Model Exchange interface.
+    fn call(c: Call, model_exchange: bool) -> Named<Self::Func>;
 }
 
 /// Declares a standard's [`Dialect`] `$d` from its data: its function type; its state enum
@@ -100,7 +134,8 @@ pub trait Dialect: Send + 'static {
 /// cells are written in cannot drift apart): the enum, `$state::name` and `const BIT: u16` (bit
 /// k for the k-th state); the state of it the core's each state is (in the order of [`State`]);
 /// its words; and `is_allowed(f, s)`, a cell of its table. The caller has `allowed(Func) -> u16`
-/// (the table: the bits of the states `f` may be called in) in scope.
+/// (the table: the bits of the states `f` may be called in) and `named(Call, bool) ->
+/// Named<Func>` (its words for the shared calls, [`Dialect::call`]) in scope.
 #[macro_export]
 macro_rules! dialect {
     (
@@ -159,6 +194,9 @@ macro_rules! dialect {
             const INSTANTIATE: &'static str = $instantiate;
             const FMU_STATE: &'static str = $fmu_state;
             const TYPE_NAMES: [&'static str; 4] = $types;
+            fn call(c: $crate::states::Call, model_exchange: bool) -> $crate::states::Named<$func> {
+                named(c, model_exchange)
+            }
         }
     };
 }

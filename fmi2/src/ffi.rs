@@ -8,12 +8,12 @@
 use std::ffi::CStr;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use fmi_core::ffi::{category_names, cstr, into_handle, partial_arrays, slice, slice_mut};
+use fmi_core::ffi::{cstr, into_handle, slice, slice_mut};
 
 use fmi_core::logging::{CMessage, Category, Level, Logger, Sink};
 use fmi_core::Model;
 
-use crate::instance::{Error, FmuState, Instance, Reply, Status};
+use crate::instance::{Error, Instance, Reply, Status};
 use crate::states::Func;
 use crate::sys;
 
@@ -162,25 +162,9 @@ pub unsafe fn free_instance<M: Model>(c: sys::fmi2Component) {
 
 // ---------------------------------------------------------------------------------------------
 // Mode changes
-
-/// # Safety
-/// See [`with`]; `cats` points to `n` strings.
-pub unsafe fn set_debug_logging<M: Model>(
-    c: sys::fmi2Component,
-    on: sys::fmi2Boolean,
-    n: usize,
-    cats: *const sys::fmi2String,
-) -> sys::fmi2Status {
-    // SAFETY (all entry points below): `c` per `with`'s contract, the other pointers per the
-    // FMI 2.0 signature of the function, which the caller guarantees.
-    unsafe {
-        with::<M>(c, |inst| {
-            status(inst.core.guarded(Func::SetDebugLogging, "fmi2SetDebugLogging", |inst| {
-                inst.logger.set_debug_logging(on != 0, &category_names(cats, n)?)
-            }))
-        })
-    }
-}
+//
+// SAFETY (every entry point below): `c` per `with`'s contract, the other pointers per the FMI
+// 2.0 signature of the function (fmi2FunctionTypes.h), which the caller guarantees.
 
 fmi_core::forwards! {
     sys::fmi2Component => sys::fmi2Status;
@@ -215,7 +199,7 @@ macro_rules! getter {
             nvr: usize,
             value: *mut $cty,
         ) -> sys::fmi2Status {
-            // SAFETY: see set_debug_logging.
+            // SAFETY: see the note above.
             unsafe {
                 with::<M>(c, |inst| {
                     status(inst.core.guarded(Func::GetVariable, $cname, |inst| {
@@ -244,7 +228,7 @@ pub unsafe fn get_string<M: Model>(
     nvr: usize,
     value: *mut sys::fmi2String,
 ) -> sys::fmi2Status {
-    // SAFETY: see set_debug_logging.
+    // SAFETY: see the note above.
     unsafe {
         with::<M>(c, |inst| {
             status(inst.core.guarded(Func::GetVariable, "fmi2GetString", |inst| {
@@ -268,7 +252,7 @@ pub unsafe fn set_real<M: Model>(
     nvr: usize,
     value: *const sys::fmi2Real,
 ) -> sys::fmi2Status {
-    // SAFETY: see set_debug_logging.
+    // SAFETY: see the note above.
     unsafe {
         with::<M>(c, |inst| {
             status(inst.core.guarded(Func::SetVariable, "fmi2SetReal", |inst| {
@@ -287,7 +271,7 @@ pub unsafe fn set_integer<M: Model>(
     nvr: usize,
     value: *const sys::fmi2Integer,
 ) -> sys::fmi2Status {
-    // SAFETY: see set_debug_logging.
+    // SAFETY: see the note above.
     unsafe {
         with::<M>(c, |inst| {
             status(inst.core.guarded(Func::SetVariable, "fmi2SetInteger", |inst| {
@@ -306,7 +290,7 @@ pub unsafe fn set_boolean<M: Model>(
     nvr: usize,
     value: *const sys::fmi2Boolean,
 ) -> sys::fmi2Status {
-    // SAFETY: see set_debug_logging.
+    // SAFETY: see the note above.
     unsafe {
         with::<M>(c, |inst| {
             status(inst.core.guarded(Func::SetVariable, "fmi2SetBoolean", |inst| {
@@ -325,7 +309,7 @@ pub unsafe fn set_string<M: Model>(
     nvr: usize,
     value: *const sys::fmi2String,
 ) -> sys::fmi2Status {
-    // SAFETY: see set_debug_logging.
+    // SAFETY: see the note above.
     unsafe {
         with::<M>(c, |inst| {
             status(inst.core.guarded(Func::SetVariable, "fmi2SetString", |inst| {
@@ -338,148 +322,9 @@ pub unsafe fn set_string<M: Model>(
 }
 
 // ---------------------------------------------------------------------------------------------
-// FMU state: an fmi2FMUstate is the address of a state the instance holds; it is looked up
-// among them, never dereferenced, so a foreign or freed state is an error, not a crash.
+// FMU states and Model Exchange's vectors: the calls FMI 3.0 shares (fmi_core::ffi).
 
-fn handle(s: sys::fmi2FMUstate) -> Option<FmuState> {
-    FmuState::from_addr(s as usize)
-}
-
-/// # Safety
-/// See [`with`]; `s` is NULL or points to an fmi2FMUstate.
-pub unsafe fn get_fmu_state<M: Model>(c: sys::fmi2Component, s: *mut sys::fmi2FMUstate) -> sys::fmi2Status {
-    // SAFETY: see set_debug_logging.
-    unsafe {
-        with::<M>(c, |inst| {
-            if s.is_null() {
-                let r = inst
-                    .core
-                    .guarded(Func::GetFMUstate, "fmi2GetFMUstate", |_| Err("the FMUstate pointer is NULL".into()));
-                return status(r);
-            }
-            match inst.get_fmu_state(handle(*s)) {
-                Ok(h) => {
-                    *s = h.addr() as sys::fmi2FMUstate;
-                    sys::fmi2Status_fmi2OK
-                }
-                Err(_) => ERROR,
-            }
-        })
-    }
-}
-
-fn require<M: Model>(inst: &mut Instance<M>, f: Func, name: &'static str, s: sys::fmi2FMUstate) -> Option<FmuState> {
-    let h = handle(s);
-    if h.is_none() {
-        let _ = inst.core.guarded(f, name, |_| Err::<(), _>("FMUstate is NULL".into()));
-    }
-    h
-}
-
-/// # Safety
-/// See [`with`].
-pub unsafe fn set_fmu_state<M: Model>(c: sys::fmi2Component, s: sys::fmi2FMUstate) -> sys::fmi2Status {
-    // SAFETY: see set_debug_logging.
-    unsafe {
-        with::<M>(c, |inst| match require(inst, Func::SetFMUstate, "fmi2SetFMUstate", s) {
-            Some(h) => status(inst.set_fmu_state(h)),
-            None => ERROR,
-        })
-    }
-}
-
-/// # Safety
-/// See [`with`]; `s` is NULL or points to an fmi2FMUstate.
-pub unsafe fn free_fmu_state<M: Model>(c: sys::fmi2Component, s: *mut sys::fmi2FMUstate) -> sys::fmi2Status {
-    // SAFETY: see set_debug_logging.
-    unsafe {
-        with::<M>(c, |inst| {
-            let h = if s.is_null() { None } else { handle(*s) };
-            let r = status(inst.free_fmu_state(h));
-            if r == sys::fmi2Status_fmi2OK && !s.is_null() {
-                *s = std::ptr::null_mut();
-            }
-            r
-        })
-    }
-}
-
-/// # Safety
-/// See [`with`]; `size` is NULL or writable.
-pub unsafe fn serialized_fmu_state_size<M: Model>(
-    c: sys::fmi2Component,
-    s: sys::fmi2FMUstate,
-    size: *mut usize,
-) -> sys::fmi2Status {
-    // SAFETY: see set_debug_logging.
-    unsafe {
-        with::<M>(c, |inst| {
-            let name = "fmi2SerializedFMUstateSize";
-            let Some(h) = require(inst, Func::SerializedFMUstateSize, name, s) else { return ERROR };
-            if size.is_null() {
-                return status(inst.core.guarded(Func::SerializedFMUstateSize, name, |_| Err("size is NULL".into())));
-            }
-            match inst.serialized_fmu_state_size(h) {
-                Ok(n) => {
-                    *size = n;
-                    sys::fmi2Status_fmi2OK
-                }
-                Err(_) => ERROR,
-            }
-        })
-    }
-}
-
-/// # Safety
-/// See [`with`]; `buf` is NULL or holds `size` writable bytes.
-pub unsafe fn serialize_fmu_state<M: Model>(
-    c: sys::fmi2Component,
-    s: sys::fmi2FMUstate,
-    buf: *mut sys::fmi2Byte,
-    size: usize,
-) -> sys::fmi2Status {
-    // SAFETY: see set_debug_logging.
-    unsafe {
-        with::<M>(c, |inst| {
-            let Some(h) = require(inst, Func::SerializeFMUstate, "fmi2SerializeFMUstate", s) else { return ERROR };
-            let out = (!buf.is_null() && size > 0).then(|| std::slice::from_raw_parts_mut(buf as *mut u8, size));
-            status(
-                inst.core.guarded(Func::SerializeFMUstate, "fmi2SerializeFMUstate", |c| c.serialize_into(h, out, size)),
-            )
-        })
-    }
-}
-
-/// # Safety
-/// See [`with`]; `buf` is NULL or holds `size` bytes; `s` is NULL or writable.
-pub unsafe fn deserialize_fmu_state<M: Model>(
-    c: sys::fmi2Component,
-    buf: *const sys::fmi2Byte,
-    size: usize,
-    s: *mut sys::fmi2FMUstate,
-) -> sys::fmi2Status {
-    // SAFETY: see set_debug_logging.
-    unsafe {
-        with::<M>(c, |inst| {
-            let name = "fmi2DeSerializeFMUstate";
-            let bytes = match (s.is_null(), slice(buf as *const u8, size, "serializedState")) {
-                (true, _) => Err("the FMUstate pointer is NULL".to_string()),
-                (false, r) => r,
-            };
-            let bytes = match bytes {
-                Ok(b) => b,
-                Err(e) => return status(inst.core.guarded(Func::DeSerializeFMUstate, name, |_| Err(e))),
-            };
-            match inst.deserialize_fmu_state(bytes) {
-                Ok(h) => {
-                    *s = h.addr() as sys::fmi2FMUstate;
-                    sys::fmi2Status_fmi2OK
-                }
-                Err(_) => ERROR,
-            }
-        })
-    }
-}
+fmi_core::shared_calls! { sys::fmi2Component => sys::fmi2Status; byte: sys::fmi2Byte, boolean: sys::fmi2Boolean }
 
 // ---------------------------------------------------------------------------------------------
 // Partial derivatives
@@ -498,20 +343,10 @@ pub unsafe fn get_directional_derivative<M: Model>(
     dv_known: *const sys::fmi2Real,
     dv_unknown: *mut sys::fmi2Real,
 ) -> sys::fmi2Status {
-    let names = ["vUnknown_ref", "vKnown_ref", "dvKnown", "dvUnknown"];
-    // SAFETY: see set_debug_logging; each pointer is checked non-NULL for a non-zero count.
-    unsafe {
-        with::<M>(c, |inst| {
-            let (u, k) = ((unknowns, n_unknown), (knowns, n_known));
-            match partial_arrays(u, k, (dv_known, n_known), (dv_unknown, n_unknown), names) {
-                Ok((u, k, dv, out)) => status(inst.get_directional_derivative(u, k, dv, out)),
-                Err(e) => {
-                    let name = "fmi2GetDirectionalDerivative";
-                    status(inst.core.guarded(Func::GetDirectionalDerivative, name, |_| Err(e)))
-                }
-            }
-        })
-    }
+    let arrays = (((unknowns, n_unknown), (knowns, n_known)), ((dv_known, n_known), (dv_unknown, n_unknown)));
+    let call = fmi_core::Call::GetDirectionalDerivative;
+    // SAFETY: see the note above.
+    unsafe { with::<M>(c, |inst| status(fmi_core::ffi::partial_derivatives(&mut inst.core, call, arrays.0, arrays.1))) }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -536,7 +371,7 @@ pub unsafe fn get_status<M: Model>(
     kind: sys::fmi2StatusKind,
     value: *mut sys::fmi2Status,
 ) -> sys::fmi2Status {
-    // SAFETY: see set_debug_logging; `value` is written only if non-NULL.
+    // SAFETY: see the note above; `value` is written only if non-NULL.
     unsafe {
         with::<M>(c, |inst| {
             reply(inst.get_status(kind as i32), |v| {
@@ -555,7 +390,7 @@ pub unsafe fn get_real_status<M: Model>(
     kind: sys::fmi2StatusKind,
     value: *mut sys::fmi2Real,
 ) -> sys::fmi2Status {
-    // SAFETY: see set_debug_logging.
+    // SAFETY: see the note above.
     unsafe {
         with::<M>(c, |inst| {
             let r = inst.get_real_status(kind as i32);
@@ -576,7 +411,7 @@ pub unsafe fn get_integer_status<M: Model>(
     kind: sys::fmi2StatusKind,
     _value: *mut sys::fmi2Integer,
 ) -> sys::fmi2Status {
-    // SAFETY: see set_debug_logging.
+    // SAFETY: see the note above.
     unsafe { with::<M>(c, |inst| reply(inst.get_integer_status(kind as i32), |_| {})) }
 }
 
@@ -587,7 +422,7 @@ pub unsafe fn get_boolean_status<M: Model>(
     kind: sys::fmi2StatusKind,
     value: *mut sys::fmi2Boolean,
 ) -> sys::fmi2Status {
-    // SAFETY: see set_debug_logging.
+    // SAFETY: see the note above.
     unsafe {
         with::<M>(c, |inst| {
             let r = inst.get_boolean_status(kind as i32);
@@ -608,7 +443,7 @@ pub unsafe fn get_string_status<M: Model>(
     kind: sys::fmi2StatusKind,
     _value: *mut sys::fmi2String,
 ) -> sys::fmi2Status {
-    // SAFETY: see set_debug_logging.
+    // SAFETY: see the note above.
     unsafe { with::<M>(c, |inst| reply(inst.get_string_status(kind as i32), |_| {})) }
 }
 
@@ -628,7 +463,7 @@ fmi_core::forwards! {
 /// # Safety
 /// See [`with`]; `info` is NULL or writable.
 pub unsafe fn new_discrete_states<M: Model>(c: sys::fmi2Component, info: *mut sys::fmi2EventInfo) -> sys::fmi2Status {
-    // SAFETY: see set_debug_logging.
+    // SAFETY: see the note above.
     unsafe {
         with::<M>(c, |inst| {
             if info.is_null() {
@@ -655,98 +490,6 @@ pub unsafe fn new_discrete_states<M: Model>(c: sys::fmi2Component, info: *mut sy
         })
     }
 }
-
-/// # Safety
-/// See [`with`]; the two flags are NULL or writable.
-pub unsafe fn completed_integrator_step<M: Model>(
-    c: sys::fmi2Component,
-    _no_set_fmu_state_prior: sys::fmi2Boolean,
-    enter_event_mode: *mut sys::fmi2Boolean,
-    terminate: *mut sys::fmi2Boolean,
-) -> sys::fmi2Status {
-    // SAFETY: see set_debug_logging; each flag is written only if non-NULL.
-    unsafe {
-        with::<M>(c, |inst| {
-            if enter_event_mode.is_null() || terminate.is_null() {
-                let name = "fmi2CompletedIntegratorStep";
-                let why = "enterEventMode or terminateSimulation is NULL";
-                return status(inst.core.guarded(Func::CompletedIntegratorStep, name, |_| Err(why.into())));
-            }
-            match inst.completed_integrator_step() {
-                Ok(e) => {
-                    *enter_event_mode = e.enter_event_mode as sys::fmi2Boolean;
-                    *terminate = e.terminate_simulation as sys::fmi2Boolean;
-                    sys::fmi2Status_fmi2OK
-                }
-                Err(_) => ERROR,
-            }
-        })
-    }
-}
-
-macro_rules! real_vector {
-    ($fn_name:ident, $cname:literal, $func:ident, $what:literal, $ptr:ty, $slice:ident, |$inst:ident, $x:ident| $body:expr) => {
-        /// # Safety
-        /// See [`with`]; the vector points to `n` elements.
-        pub unsafe fn $fn_name<M: Model>(c: sys::fmi2Component, p: $ptr, n: usize) -> sys::fmi2Status {
-            // SAFETY: see set_debug_logging.
-            unsafe {
-                with::<M>(c, |$inst| {
-                    status($inst.core.guarded(Func::$func, $cname, |$inst| {
-                        let $x = $slice(p, n, $what)?;
-                        $body
-                    }))
-                })
-            }
-        }
-    };
-}
-
-real_vector!(
-    set_continuous_states,
-    "fmi2SetContinuousStates",
-    SetContinuousStates,
-    "x",
-    *const sys::fmi2Real,
-    slice,
-    |c, x| c.set_continuous_states(x)
-);
-real_vector!(
-    get_derivatives,
-    "fmi2GetDerivatives",
-    GetContinuous,
-    "derivatives",
-    *mut sys::fmi2Real,
-    slice_mut,
-    |c, x| c.get_derivatives(x)
-);
-real_vector!(
-    get_event_indicators,
-    "fmi2GetEventIndicators",
-    GetContinuous,
-    "eventIndicators",
-    *mut sys::fmi2Real,
-    slice_mut,
-    |c, x| c.get_event_indicators(x)
-);
-real_vector!(
-    get_continuous_states,
-    "fmi2GetContinuousStates",
-    GetContinuous,
-    "x",
-    *mut sys::fmi2Real,
-    slice_mut,
-    |c, x| c.get_continuous_states(x)
-);
-real_vector!(
-    get_nominals_of_continuous_states,
-    "fmi2GetNominalsOfContinuousStates",
-    GetNominalsOfContinuousStates,
-    "x_nominal",
-    *mut sys::fmi2Real,
-    slice_mut,
-    |c, x| c.get_nominals(x)
-);
 
 /// Exports the ten Model Exchange functions of FMI 2.0 for model type `$m` (beside
 /// [`crate::export_fmu!`]'s 34; the model implements `Model::model_exchange` and `Model::continuous`).

@@ -10,7 +10,7 @@ use std::ffi::{CStr, CString};
 
 use fmi_core::instance::Body;
 use fmi_core::logging::{Category, Level, LogMessage, Logger};
-use fmi_core::Model;
+use fmi_core::{Call, Model};
 
 use crate::states::{Fmi2, Func, State};
 
@@ -72,6 +72,14 @@ fn lengths(vrs: usize, vals: usize) -> Body<()> {
         Ok(())
     } else {
         Err(format!("{vrs} value references but {vals} values"))
+    }
+}
+
+/// Debug logging and Model Exchange's vectors: the core's safe API of the calls both standards
+/// share ([`fmi_core::Shared`]).
+impl<M: Model> fmi_core::Shared<M, Fmi2> for Instance<M> {
+    fn core_mut(&mut self) -> &mut Core<M> {
+        &mut self.core
     }
 }
 
@@ -173,11 +181,6 @@ impl<M: Model> Instance<M> {
     // -----------------------------------------------------------------------------------------
     // Mode changes
 
-    /// fmi2SetDebugLogging: `categories` empty means every category.
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), Error> {
-        self.core.guarded(Func::SetDebugLogging, "fmi2SetDebugLogging", |c| c.logger.set_debug_logging(on, categories))
-    }
-
     /// fmi2SetupExperiment. `tolerance` and `stop` are None when not defined.
     pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<(), Error> {
         self.core.guarded(Func::SetupExperiment, "fmi2SetupExperiment", |c| c.setup_experiment(tolerance, start, stop))
@@ -265,32 +268,30 @@ impl<M: Model> Instance<M> {
 
     /// fmi2GetFMUstate: a new state, or `into` overwritten.
     pub fn get_fmu_state(&mut self, into: Option<FmuState>) -> Result<FmuState, Error> {
-        self.core.guarded(Func::GetFMUstate, "fmi2GetFMUstate", |c| c.get_fmu_state(into))
+        self.core.call(Call::GetFmuState, |c| c.get_fmu_state(into))
     }
 
     pub fn set_fmu_state(&mut self, s: FmuState) -> Result<(), Error> {
-        self.core.guarded(Func::SetFMUstate, "fmi2SetFMUstate", |c| c.set_fmu_state(s))
+        self.core.call(Call::SetFmuState, |c| c.set_fmu_state(s))
     }
 
     /// fmi2FreeFMUstate; None (a NULL state) is ignored, as the standard says.
     pub fn free_fmu_state(&mut self, s: Option<FmuState>) -> Result<(), Error> {
-        self.core.guarded(Func::FreeFMUstate, "fmi2FreeFMUstate", |c| c.free_fmu_state(s))
+        self.core.call(Call::FreeFmuState, |c| c.free_fmu_state(s))
     }
 
     pub fn serialized_fmu_state_size(&mut self, s: FmuState) -> Result<usize, Error> {
-        self.core.guarded(Func::SerializedFMUstateSize, "fmi2SerializedFMUstateSize", |c| {
-            Ok(c.serialize_fmu_state(s)?.len())
-        })
+        self.core.call(Call::SerializedFmuStateSize, |c| Ok(c.serialize_fmu_state(s)?.len()))
     }
 
     /// fmi2SerializeFMUstate into a new vector.
     pub fn serialize_fmu_state(&mut self, s: FmuState) -> Result<Vec<u8>, Error> {
-        self.core.guarded(Func::SerializeFMUstate, "fmi2SerializeFMUstate", |c| c.serialize_fmu_state(s))
+        self.core.call(Call::SerializeFmuState, |c| c.serialize_fmu_state(s))
     }
 
     /// fmi2DeSerializeFMUstate: a new state of this instance, checked through and through.
     pub fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<FmuState, Error> {
-        self.core.guarded(Func::DeSerializeFMUstate, "fmi2DeSerializeFMUstate", |c| c.deserialize_fmu_state(bytes))
+        self.core.call(Call::DeserializeFmuState, |c| c.deserialize_fmu_state(bytes))
     }
 
     // -----------------------------------------------------------------------------------------
@@ -379,9 +380,8 @@ impl<M: Model> Instance<M> {
         dv_known: &[f64],
         dv_unknown: &mut [f64],
     ) -> Result<(), Error> {
-        self.core.guarded(Func::GetDirectionalDerivative, "fmi2GetDirectionalDerivative", |c| {
-            c.directional_derivative(unknowns, knowns, dv_known, dv_unknown)
-        })
+        self.core
+            .call(Call::GetDirectionalDerivative, |c| c.directional_derivative(unknowns, knowns, dv_known, dv_unknown))
     }
     pub fn set_real_input_derivatives(&mut self) -> Result<(), Error> {
         self.core.guarded(Func::SetRealInputDerivatives, "fmi2SetRealInputDerivatives", |_| {
@@ -425,29 +425,8 @@ impl<M: Model> Instance<M> {
         self.core
             .guarded(Func::EnterContinuousTimeMode, "fmi2EnterContinuousTimeMode", |c| c.enter_continuous_time_mode())
     }
-    /// fmi2CompletedIntegratorStep: (enterEventMode, terminateSimulation).
-    pub fn completed_integrator_step(&mut self) -> Result<fmi_core::StepEnd, Error> {
-        self.core
-            .guarded(Func::CompletedIntegratorStep, "fmi2CompletedIntegratorStep", |c| c.completed_integrator_step())
-    }
     pub fn set_time(&mut self, t: f64) -> Result<(), Error> {
         self.core.guarded(Func::SetTime, "fmi2SetTime", |c| c.set_time(t))
-    }
-    pub fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), Error> {
-        self.core.guarded(Func::SetContinuousStates, "fmi2SetContinuousStates", |c| c.set_continuous_states(x))
-    }
-    pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Result<(), Error> {
-        self.core.guarded(Func::GetContinuous, "fmi2GetDerivatives", |c| c.get_derivatives(dx))
-    }
-    pub fn get_event_indicators(&mut self, z: &mut [f64]) -> Result<(), Error> {
-        self.core.guarded(Func::GetContinuous, "fmi2GetEventIndicators", |c| c.get_event_indicators(z))
-    }
-    pub fn get_continuous_states(&mut self, x: &mut [f64]) -> Result<(), Error> {
-        self.core.guarded(Func::GetContinuous, "fmi2GetContinuousStates", |c| c.get_continuous_states(x))
-    }
-    pub fn get_nominals_of_continuous_states(&mut self, x: &mut [f64]) -> Result<(), Error> {
-        self.core
-            .guarded(Func::GetNominalsOfContinuousStates, "fmi2GetNominalsOfContinuousStates", |c| c.get_nominals(x))
     }
 }
 

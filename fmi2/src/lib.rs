@@ -32,6 +32,6 @@ pub use fmi_core::{
     Variable,
 };
 pub use fmi_core::{fmt, logging, model, snapshot, units};
-pub use fmi_core::{guid_of, Category, Level, Log, LogMessage};
+pub use fmi_core::{guid_of, Category, Level, Log, LogMessage, Shared};
 pub use fmi_sys::fmi2 as sys;
 pub use instance::{Error, FmuState, Instance, Reply, Status};

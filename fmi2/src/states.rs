@@ -5,6 +5,8 @@
 //! agree, and the other states belong to one interface only (stepComplete .. to Co-Simulation,
 //! eventMode and continuousTimeMode to Model Exchange), so one table holds both.
 
+use fmi_core::{Call, Named};
+
 fmi_core::dialect! {
     Fmi2: Func,
     /// The states of a co-simulation slave. stepInProgress, stepFailed and stepCanceled are
@@ -58,6 +60,34 @@ pub enum Func {
     /// GetEventIndicators, GetContinuousStates, GetDerivatives (the same cells).
     GetContinuous,
     GetNominalsOfContinuousStates,
+}
+
+/// fmi2GetDirectionalDerivative's arrays.
+const PARTIALS: [&str; 4] = ["vUnknown_ref", "vKnown_ref", "dvKnown", "dvUnknown"];
+
+/// The FMI 2.0 words for the calls both standards share (fmi_core::Call). The Model Exchange
+/// cells need no model check: a Co-Simulation instance never enters Event or Continuous-Time
+/// Mode, where they are allowed.
+pub fn named(c: Call, _model_exchange: bool) -> Named<Func> {
+    let (func, name, arrays): (_, _, &[&str]) = match c {
+        Call::SetDebugLogging => (Func::SetDebugLogging, "fmi2SetDebugLogging", &[]),
+        Call::GetFmuState => (Func::GetFMUstate, "fmi2GetFMUstate", &[]),
+        Call::SetFmuState => (Func::SetFMUstate, "fmi2SetFMUstate", &[]),
+        Call::FreeFmuState => (Func::FreeFMUstate, "fmi2FreeFMUstate", &[]),
+        Call::SerializedFmuStateSize => (Func::SerializedFMUstateSize, "fmi2SerializedFMUstateSize", &[]),
+        Call::SerializeFmuState => (Func::SerializeFMUstate, "fmi2SerializeFMUstate", &[]),
+        Call::DeserializeFmuState => (Func::DeSerializeFMUstate, "fmi2DeSerializeFMUstate", &[]),
+        Call::CompletedIntegratorStep => (Func::CompletedIntegratorStep, "fmi2CompletedIntegratorStep", &[]),
+        Call::SetContinuousStates => (Func::SetContinuousStates, "fmi2SetContinuousStates", &["x"]),
+        Call::GetDerivatives => (Func::GetContinuous, "fmi2GetDerivatives", &["derivatives"]),
+        Call::GetEventIndicators => (Func::GetContinuous, "fmi2GetEventIndicators", &["eventIndicators"]),
+        Call::GetContinuousStates => (Func::GetContinuous, "fmi2GetContinuousStates", &["x"]),
+        Call::GetNominals => (Func::GetNominalsOfContinuousStates, "fmi2GetNominalsOfContinuousStates", &["x_nominal"]),
+        Call::GetDirectionalDerivative => (Func::GetDirectionalDerivative, "fmi2GetDirectionalDerivative", &PARTIALS),
+        // FMI 2.0 has no adjoint derivative: fmi2-cs never makes this call.
+        Call::GetAdjointDerivative => (Func::GetDirectionalDerivative, "fmi2GetDirectionalDerivative", &PARTIALS),
+    };
+    Named { func, name, arrays }
 }
 
 /// The states in which `f` may be called. "Debug only" cells of the spec (getters in

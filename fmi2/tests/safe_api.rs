@@ -5,7 +5,7 @@ use std::sync::{Arc, Mutex};
 
 use fmi2_cs::instance::{MAX_STEP_SIZE, MAX_TIME};
 use fmi2_cs::states::State;
-use fmi2_cs::{guid_of, Instance, Level, Reply};
+use fmi2_cs::{guid_of, Instance, Level, Reply, Shared};
 use fmi_core::testmodel::{TestModel, V};
 
 type Lines = Arc<Mutex<Vec<(Level, String)>>>;

@@ -8,7 +8,7 @@
 use std::ffi::CStr;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use fmi_core::ffi::{category_names, cstr, into_handle, partial_arrays, slice, slice_mut};
+use fmi_core::ffi::{cstr, into_handle, slice, slice_mut};
 
 use fmi_core::logging::{CMessage, Category, Level, Logger, Sink};
 use fmi_core::{Error, Model};
@@ -208,23 +208,6 @@ pub unsafe fn free_instance<M: Model>(c: sys::fmi3Instance) {
 // SAFETY (every entry point below): `c` per `with`'s contract, the other pointers per the FMI
 // 3.0 signature of the function (fmi3FunctionTypes.h), which the caller guarantees.
 
-/// # Safety
-/// See [`with`]; `cats` points to `n` strings.
-pub unsafe fn set_debug_logging<M: Model>(
-    c: sys::fmi3Instance,
-    on: sys::fmi3Boolean,
-    n: usize,
-    cats: *const sys::fmi3String,
-) -> sys::fmi3Status {
-    // SAFETY: see the note above.
-    unsafe {
-        with::<M>(c, |inst| match category_names(cats, n) {
-            Ok(names) => status(inst.set_debug_logging(on, &names)),
-            Err(e) => status(inst.refuse(Func::SetDebugLogging, "fmi3SetDebugLogging", e)),
-        })
-    }
-}
-
 fmi_core::forwards! {
     sys::fmi3Instance => sys::fmi3Status;
     /// fmi3EnterInitializationMode.
@@ -381,143 +364,9 @@ pub unsafe fn other_type<M: Model>(
 }
 
 // ---------------------------------------------------------------------------------------------
-// FMU state: an fmi3FMUState is the address of a state the instance holds; it is looked up
-// among them, never dereferenced, so a foreign or freed state is an error, not a crash.
+// FMU states and Model Exchange's vectors: the calls FMI 2.0 shares (fmi_core::ffi).
 
-/// # Safety
-/// See [`with`]; `s` is NULL or points to an fmi3FMUState.
-pub unsafe fn get_fmu_state<M: Model>(c: sys::fmi3Instance, s: *mut sys::fmi3FMUState) -> sys::fmi3Status {
-    // SAFETY: see the note above.
-    unsafe {
-        with::<M>(c, |inst| {
-            if s.is_null() {
-                return status(inst.refuse(
-                    Func::GetFMUState,
-                    "fmi3GetFMUState",
-                    "the FMUState pointer is NULL".into(),
-                ));
-            }
-            let into = (!(*s).is_null()).then(|| *s as usize);
-            match inst.get_fmu_state(into) {
-                Ok(a) => {
-                    *s = a as sys::fmi3FMUState;
-                    OK
-                }
-                Err(_) => ERROR,
-            }
-        })
-    }
-}
-
-/// # Safety
-/// See [`with`].
-pub unsafe fn set_fmu_state<M: Model>(c: sys::fmi3Instance, s: sys::fmi3FMUState) -> sys::fmi3Status {
-    // SAFETY: see the note above.
-    unsafe {
-        with::<M>(c, |inst| {
-            if s.is_null() {
-                return status(inst.refuse(Func::SetFMUState, "fmi3SetFMUState", "FMUState is NULL".into()));
-            }
-            status(inst.set_fmu_state(s as usize))
-        })
-    }
-}
-
-/// # Safety
-/// See [`with`]; `s` is NULL or points to an fmi3FMUState.
-pub unsafe fn free_fmu_state<M: Model>(c: sys::fmi3Instance, s: *mut sys::fmi3FMUState) -> sys::fmi3Status {
-    // SAFETY: see the note above.
-    unsafe {
-        with::<M>(c, |inst| {
-            let a = if s.is_null() || (*s).is_null() { None } else { Some(*s as usize) };
-            let r = status(inst.free_fmu_state(a));
-            if r == OK && !s.is_null() {
-                *s = std::ptr::null_mut();
-            }
-            r
-        })
-    }
-}
-
-/// # Safety
-/// See [`with`]; `size` is NULL or writable.
-pub unsafe fn serialized_fmu_state_size<M: Model>(
-    c: sys::fmi3Instance,
-    s: sys::fmi3FMUState,
-    size: *mut usize,
-) -> sys::fmi3Status {
-    // SAFETY: see the note above.
-    unsafe {
-        with::<M>(c, |inst| {
-            let name = "fmi3SerializedFMUStateSize";
-            if s.is_null() || size.is_null() {
-                let why = if s.is_null() { "FMUState is NULL" } else { "size is NULL" };
-                return status(inst.refuse(Func::SerializedFMUStateSize, name, why.into()));
-            }
-            match inst.serialized_fmu_state_size(s as usize) {
-                Ok(n) => {
-                    *size = n;
-                    OK
-                }
-                Err(_) => ERROR,
-            }
-        })
-    }
-}
-
-/// # Safety
-/// See [`with`]; `buf` is NULL or holds `size` writable bytes.
-pub unsafe fn serialize_fmu_state<M: Model>(
-    c: sys::fmi3Instance,
-    s: sys::fmi3FMUState,
-    buf: *mut sys::fmi3Byte,
-    size: usize,
-) -> sys::fmi3Status {
-    // SAFETY: see the note above.
-    unsafe {
-        with::<M>(c, |inst| {
-            if s.is_null() {
-                return status(inst.refuse(
-                    Func::SerializeFMUState,
-                    "fmi3SerializeFMUState",
-                    "FMUState is NULL".into(),
-                ));
-            }
-            let out = (!buf.is_null() && size > 0).then(|| std::slice::from_raw_parts_mut(buf, size));
-            status(inst.serialize_into(s as usize, out, size))
-        })
-    }
-}
-
-/// # Safety
-/// See [`with`]; `buf` is NULL or holds `size` bytes; `s` is NULL or writable.
-pub unsafe fn deserialize_fmu_state<M: Model>(
-    c: sys::fmi3Instance,
-    buf: *const sys::fmi3Byte,
-    size: usize,
-    s: *mut sys::fmi3FMUState,
-) -> sys::fmi3Status {
-    // SAFETY: see the note above.
-    unsafe {
-        with::<M>(c, |inst| {
-            let name = "fmi3DeserializeFMUState";
-            let bytes = match (s.is_null(), slice(buf, size, "serializedState")) {
-                (true, _) => Err("the FMUState pointer is NULL".to_string()),
-                (false, r) => r,
-            };
-            match bytes {
-                Ok(b) => match inst.deserialize_fmu_state(b) {
-                    Ok(a) => {
-                        *s = a as sys::fmi3FMUState;
-                        OK
-                    }
-                    Err(_) => ERROR,
-                },
-                Err(e) => status(inst.refuse(Func::DeserializeFMUState, name, e)),
-            }
-        })
-    }
-}
+fmi_core::shared_calls! { sys::fmi3Instance => sys::fmi3Status; byte: sys::fmi3Byte, boolean: sys::fmi3Boolean }
 
 // ---------------------------------------------------------------------------------------------
 // Co-simulation
@@ -610,95 +459,6 @@ pub unsafe fn update_discrete_states<M: Model>(
     }
 }
 
-/// # Safety
-/// See [`with`]; the two flags are NULL or writable.
-pub unsafe fn completed_integrator_step<M: Model>(
-    c: sys::fmi3Instance,
-    _no_prior: sys::fmi3Boolean,
-    enter_event_mode: *mut sys::fmi3Boolean,
-    terminate: *mut sys::fmi3Boolean,
-) -> sys::fmi3Status {
-    // SAFETY: see the note above.
-    unsafe {
-        with::<M>(c, |inst| {
-            if enter_event_mode.is_null() || terminate.is_null() {
-                let why = "enterEventMode or terminateSimulation is NULL";
-                return status(inst.refuse(Func::CompletedIntegratorStep, "fmi3CompletedIntegratorStep", why.into()));
-            }
-            match inst.completed_integrator_step() {
-                Ok(e) => {
-                    *enter_event_mode = e.enter_event_mode;
-                    *terminate = e.terminate_simulation;
-                    OK
-                }
-                Err(_) => ERROR,
-            }
-        })
-    }
-}
-
-macro_rules! real_vector {
-    ($fn_name:ident, $cname:literal, $func:ident, $what:literal, $ptr:ty, $slice:ident, |$inst:ident, $x:ident| $body:expr) => {
-        /// # Safety
-        /// See [`with`]; the vector points to `n` elements.
-        pub unsafe fn $fn_name<M: Model>(c: sys::fmi3Instance, p: $ptr, n: usize) -> sys::fmi3Status {
-            // SAFETY: see the note above.
-            unsafe {
-                with::<M>(c, |$inst| match $slice(p, n, $what) {
-                    Ok($x) => status($body),
-                    Err(e) => status($inst.refuse(Func::$func, $cname, e)),
-                })
-            }
-        }
-    };
-}
-
-real_vector!(
-    set_continuous_states,
-    "fmi3SetContinuousStates",
-    SetContinuousStates,
-    "continuousStates",
-    *const sys::fmi3Float64,
-    slice,
-    |inst, x| inst.set_continuous_states(x)
-);
-real_vector!(
-    get_continuous_state_derivatives,
-    "fmi3GetContinuousStateDerivatives",
-    GetContinuous,
-    "derivatives",
-    *mut sys::fmi3Float64,
-    slice_mut,
-    |inst, x| inst.get_continuous_state_derivatives(x)
-);
-real_vector!(
-    get_event_indicators,
-    "fmi3GetEventIndicators",
-    GetContinuous,
-    "eventIndicators",
-    *mut sys::fmi3Float64,
-    slice_mut,
-    |inst, x| inst.get_event_indicators(x)
-);
-real_vector!(
-    get_continuous_states,
-    "fmi3GetContinuousStates",
-    GetContinuous,
-    "continuousStates",
-    *mut sys::fmi3Float64,
-    slice_mut,
-    |inst, x| inst.get_continuous_states(x)
-);
-real_vector!(
-    get_nominals_of_continuous_states,
-    "fmi3GetNominalsOfContinuousStates",
-    GetContinuous,
-    "nominals",
-    *mut sys::fmi3Float64,
-    slice_mut,
-    |inst, x| inst.get_nominals_of_continuous_states(x)
-);
-
 /// fmi3GetDirectionalDerivative (`adjoint` false) and fmi3GetAdjointDerivative (true).
 ///
 /// # Safety
@@ -716,20 +476,10 @@ pub unsafe fn partial_derivatives<M: Model>(
     sensitivity: *mut sys::fmi3Float64,
     n_sensitivity: usize,
 ) -> sys::fmi3Status {
-    let names = ["unknowns", "knowns", "seed", "sensitivity"];
-    // SAFETY: see the note above; each pointer is checked non-NULL for a non-zero count.
-    unsafe {
-        with::<M>(c, |inst| {
-            let (u, k) = ((unknowns, n_unknowns), (knowns, n_knowns));
-            match partial_arrays(u, k, (seed, n_seed), (sensitivity, n_sensitivity), names) {
-                Ok((u, k, s, out)) => status(inst.partial_derivatives(adjoint, u, k, s, out)),
-                Err(e) => {
-                    let name = if adjoint { "fmi3GetAdjointDerivative" } else { "fmi3GetDirectionalDerivative" };
-                    status(inst.refuse(Func::GetDirectionalDerivative, name, e))
-                }
-            }
-        })
-    }
+    let call = if adjoint { fmi_core::Call::GetAdjointDerivative } else { fmi_core::Call::GetDirectionalDerivative };
+    let arrays = (((unknowns, n_unknowns), (knowns, n_knowns)), ((seed, n_seed), (sensitivity, n_sensitivity)));
+    // SAFETY: see the note above.
+    unsafe { with::<M>(c, |inst| status(fmi_core::ffi::partial_derivatives(&mut inst.core, call, arrays.0, arrays.1))) }
 }
 
 /// fmi3GetNumberOfContinuousStates (`states`) or fmi3GetNumberOfEventIndicators.

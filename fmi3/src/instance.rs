@@ -13,7 +13,7 @@ use std::sync::Arc;
 
 use fmi_core::instance::Body;
 use fmi_core::logging::{Category, Level, LogMessage, Logger};
-use fmi_core::{Causality, Error, FmuState, Model, Type, Variable};
+use fmi_core::{Call, Causality, Error, FmuState, Model, Type, Variable};
 
 use crate::states::{Fmi3, Func, State};
 
@@ -113,7 +113,7 @@ pub struct StepResult {
 
 /// An instance of model `M` (behind `fmi3Instance` in the C API).
 pub struct Instance<M: Model> {
-    core: Core<M>,
+    pub(crate) core: Core<M>,
     /// The strings handed out by the last fmi3GetString (valid until the next call).
     pub(crate) strings: Vec<CString>,
 }
@@ -129,6 +129,14 @@ fn n_values(vrs: &[u32], n: usize) -> Body<()> {
 
 fn handle(addr: usize) -> Body<FmuState> {
     FmuState::from_addr(addr).ok_or_else(|| "FMUState is NULL".to_string())
+}
+
+/// Debug logging and Model Exchange's vectors: the core's safe API of the calls both standards
+/// share ([`fmi_core::Shared`]).
+impl<M: Model> fmi_core::Shared<M, Fmi3> for Instance<M> {
+    fn core_mut(&mut self) -> &mut Core<M> {
+        &mut self.core
+    }
 }
 
 impl<M: Model> Instance<M> {
@@ -281,11 +289,6 @@ impl<M: Model> Instance<M> {
 
     // -----------------------------------------------------------------------------------------
     // Mode changes
-
-    /// fmi3SetDebugLogging: `categories` empty means every category.
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), Error> {
-        self.core.guarded(Func::SetDebugLogging, "fmi3SetDebugLogging", |c| c.logger.set_debug_logging(on, categories))
-    }
 
     /// fmi3EnterInitializationMode (with the experiment of FMI 2.0's fmi2SetupExperiment).
     pub fn enter_initialization_mode(
@@ -442,7 +445,7 @@ impl<M: Model> Instance<M> {
 
     /// fmi3GetFMUState: a new state (`into` = None, a NULL *FMUState) or `into` overwritten.
     pub fn get_fmu_state(&mut self, into: Option<usize>) -> Result<usize, Error> {
-        self.core.guarded(Func::GetFMUState, "fmi3GetFMUState", |c| {
+        self.core.call(Call::GetFmuState, |c| {
             let into = into.map(handle).transpose()?;
             Ok(c.get_fmu_state(into)?.addr())
         })
@@ -450,36 +453,25 @@ impl<M: Model> Instance<M> {
 
     /// fmi3SetFMUState; it also recovers an instance from the error state.
     pub fn set_fmu_state(&mut self, addr: usize) -> Result<(), Error> {
-        self.core.guarded(Func::SetFMUState, "fmi3SetFMUState", |c| c.set_fmu_state(handle(addr)?))
+        self.core.call(Call::SetFmuState, |c| c.set_fmu_state(handle(addr)?))
     }
 
     /// fmi3FreeFMUState; None (NULL) is ignored.
     pub fn free_fmu_state(&mut self, addr: Option<usize>) -> Result<(), Error> {
-        self.core
-            .guarded(Func::FreeFMUState, "fmi3FreeFMUState", |c| c.free_fmu_state(addr.and_then(FmuState::from_addr)))
+        self.core.call(Call::FreeFmuState, |c| c.free_fmu_state(addr.and_then(FmuState::from_addr)))
     }
 
     pub fn serialized_fmu_state_size(&mut self, addr: usize) -> Result<usize, Error> {
-        self.core.guarded(Func::SerializedFMUStateSize, "fmi3SerializedFMUStateSize", |c| {
-            Ok(c.serialize_fmu_state(handle(addr)?)?.len())
-        })
+        self.core.call(Call::SerializedFmuStateSize, |c| Ok(c.serialize_fmu_state(handle(addr)?)?.len()))
     }
 
     pub fn serialize_fmu_state(&mut self, addr: usize) -> Result<Vec<u8>, Error> {
-        self.core.guarded(Func::SerializeFMUState, "fmi3SerializeFMUState", |c| c.serialize_fmu_state(handle(addr)?))
-    }
-
-    /// fmi3SerializeFMUState into the importer's buffer of `size` bytes.
-    pub(crate) fn serialize_into(&mut self, addr: usize, buf: Option<&mut [u8]>, size: usize) -> Result<(), Error> {
-        self.core
-            .guarded(Func::SerializeFMUState, "fmi3SerializeFMUState", |c| c.serialize_into(handle(addr)?, buf, size))
+        self.core.call(Call::SerializeFmuState, |c| c.serialize_fmu_state(handle(addr)?))
     }
 
     /// fmi3DeserializeFMUState: a new state of this instance, checked by the core.
     pub fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<usize, Error> {
-        self.core.guarded(Func::DeserializeFMUState, "fmi3DeserializeFMUState", |c| {
-            Ok(c.deserialize_fmu_state(bytes)?.addr())
-        })
+        self.core.call(Call::DeserializeFmuState, |c| Ok(c.deserialize_fmu_state(bytes)?.addr()))
     }
 
     // -----------------------------------------------------------------------------------------
@@ -589,30 +581,8 @@ impl<M: Model> Instance<M> {
             c.enter_continuous_time_mode()
         })
     }
-    pub fn completed_integrator_step(&mut self) -> Result<fmi_core::StepEnd, Error> {
-        self.core.guarded(me_func::<M>(Func::CompletedIntegratorStep), "fmi3CompletedIntegratorStep", |c| {
-            c.completed_integrator_step()
-        })
-    }
     pub fn set_time(&mut self, t: f64) -> Result<(), Error> {
         self.core.guarded(me_func::<M>(Func::SetTime), "fmi3SetTime", |c| c.set_time(t))
-    }
-    pub fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), Error> {
-        self.core
-            .guarded(me_func::<M>(Func::SetContinuousStates), "fmi3SetContinuousStates", |c| c.set_continuous_states(x))
-    }
-    pub fn get_continuous_state_derivatives(&mut self, dx: &mut [f64]) -> Result<(), Error> {
-        self.core
-            .guarded(me_func::<M>(Func::GetContinuous), "fmi3GetContinuousStateDerivatives", |c| c.get_derivatives(dx))
-    }
-    pub fn get_event_indicators(&mut self, z: &mut [f64]) -> Result<(), Error> {
-        self.core.guarded(me_func::<M>(Func::GetContinuous), "fmi3GetEventIndicators", |c| c.get_event_indicators(z))
-    }
-    pub fn get_continuous_states(&mut self, x: &mut [f64]) -> Result<(), Error> {
-        self.core.guarded(me_func::<M>(Func::GetContinuous), "fmi3GetContinuousStates", |c| c.get_continuous_states(x))
-    }
-    pub fn get_nominals_of_continuous_states(&mut self, x: &mut [f64]) -> Result<(), Error> {
-        self.core.guarded(me_func::<M>(Func::GetContinuous), "fmi3GetNominalsOfContinuousStates", |c| c.get_nominals(x))
     }
     /// fmi3GetDirectionalDerivative (`adjoint` false: sensitivity = J seed) or
     /// fmi3GetAdjointDerivative (true: sensitivity = J^T seed), fmi_core::jacobian.
@@ -624,8 +594,8 @@ impl<M: Model> Instance<M> {
         seed: &[f64],
         sensitivity: &mut [f64],
     ) -> Result<(), Error> {
-        let name = if adjoint { "fmi3GetAdjointDerivative" } else { "fmi3GetDirectionalDerivative" };
-        self.core.guarded(Func::GetDirectionalDerivative, name, |c| {
+        let call = if adjoint { Call::GetAdjointDerivative } else { Call::GetDirectionalDerivative };
+        self.core.call(call, |c| {
             if adjoint {
                 c.adjoint_derivative(unknowns, knowns, seed, sensitivity)
             } else {

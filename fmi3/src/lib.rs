@@ -31,6 +31,7 @@ pub mod xml;
 
 #[doc(hidden)]
 pub use fmi_core as __core; // for the macros
+pub use fmi_core::Shared;
 pub use fmi_sys::fmi3 as sys;
 pub use instance::{instantiation_token, time_vr, Instance, Sink, StepResult, Ty};
 pub use states::{Func, State};
@@ -401,7 +402,7 @@ macro_rules! export_fmu3 {
                 fn fmi3SetContinuousStates(c: fmi3Instance, x: *const fmi3Float64, n: usize) -> fmi3Status
                     = i::set_continuous_states::<$m>(c, x, n);
                 fn fmi3GetContinuousStateDerivatives(c: fmi3Instance, x: *mut fmi3Float64, n: usize) -> fmi3Status
-                    = i::get_continuous_state_derivatives::<$m>(c, x, n);
+                    = i::get_derivatives::<$m>(c, x, n);
                 fn fmi3GetEventIndicators(c: fmi3Instance, x: *mut fmi3Float64, n: usize) -> fmi3Status
                     = i::get_event_indicators::<$m>(c, x, n);
                 fn fmi3GetContinuousStates(c: fmi3Instance, x: *mut fmi3Float64, n: usize) -> fmi3Status

@@ -6,6 +6,8 @@
 //! Terminated are ever entered (plus the error state every fmi3Error leads to). The other states
 //! are listed so that the table holds the standard's cells for the unsupported functions too.
 
+use fmi_core::{Call, Named};
+
 fmi_core::dialect! {
     Fmi3: Func,
     /// The states of a Co-Simulation instance. After a function returned fmi3Error (Error): only
@@ -72,6 +74,34 @@ pub enum Func {
     GetContinuous,
     /// GetNumberOfEventIndicators, GetNumberOfContinuousStates.
     GetNumbers,
+}
+
+/// The arrays of fmi3GetDirectionalDerivative and fmi3GetAdjointDerivative.
+const PARTIALS: [&str; 4] = ["unknowns", "knowns", "seed", "sensitivity"];
+
+/// The FMI 3.0 words for the calls both standards share (fmi_core::Call). A model without
+/// Model Exchange refuses its functions in every state, with its reason (their cell is then the
+/// other interfaces').
+pub fn named(c: Call, model_exchange: bool) -> Named<Func> {
+    let me = |f| if model_exchange { f } else { Func::OtherInterface };
+    let (func, name, arrays): (_, _, &[&str]) = match c {
+        Call::SetDebugLogging => (Func::SetDebugLogging, "fmi3SetDebugLogging", &[]),
+        Call::GetFmuState => (Func::GetFMUState, "fmi3GetFMUState", &[]),
+        Call::SetFmuState => (Func::SetFMUState, "fmi3SetFMUState", &[]),
+        Call::FreeFmuState => (Func::FreeFMUState, "fmi3FreeFMUState", &[]),
+        Call::SerializedFmuStateSize => (Func::SerializedFMUStateSize, "fmi3SerializedFMUStateSize", &[]),
+        Call::SerializeFmuState => (Func::SerializeFMUState, "fmi3SerializeFMUState", &[]),
+        Call::DeserializeFmuState => (Func::DeserializeFMUState, "fmi3DeserializeFMUState", &[]),
+        Call::CompletedIntegratorStep => (me(Func::CompletedIntegratorStep), "fmi3CompletedIntegratorStep", &[]),
+        Call::SetContinuousStates => (me(Func::SetContinuousStates), "fmi3SetContinuousStates", &["continuousStates"]),
+        Call::GetDerivatives => (me(Func::GetContinuous), "fmi3GetContinuousStateDerivatives", &["derivatives"]),
+        Call::GetEventIndicators => (me(Func::GetContinuous), "fmi3GetEventIndicators", &["eventIndicators"]),
+        Call::GetContinuousStates => (me(Func::GetContinuous), "fmi3GetContinuousStates", &["continuousStates"]),
+        Call::GetNominals => (me(Func::GetContinuous), "fmi3GetNominalsOfContinuousStates", &["nominals"]),
+        Call::GetDirectionalDerivative => (Func::GetDirectionalDerivative, "fmi3GetDirectionalDerivative", &PARTIALS),
+        Call::GetAdjointDerivative => (Func::GetDirectionalDerivative, "fmi3GetAdjointDerivative", &PARTIALS),
+    };
+    Named { func, name, arrays }
 }
 
 /// The states in which `f` may be called.

@@ -3,7 +3,7 @@
 
 use std::sync::{Arc, Mutex};
 
-use fmi3_cs::{instantiation_token, time_vr, Instance, State};
+use fmi3_cs::{instantiation_token, time_vr, Instance, Shared, State};
 use fmi_core::testmodel::{TestModel, V};
 
 type Log = Arc<Mutex<Vec<String>>>;

@@ -7,7 +7,7 @@
 //! `cargo bench -p quadplant --bench model_exchange`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use fmi2_cs::{Instance, Model};
+use fmi2_cs::{Instance, Model, Shared};
 use quadplant::Plant;
 use std::hint::black_box;
 

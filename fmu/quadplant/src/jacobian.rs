@@ -186,6 +186,7 @@ impl Plant {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use fmi_core::Shared;
     use rand_chacha::rand_core::SeedableRng;
     use rand_chacha::ChaCha8Rng;
     use rand_distr::{Distribution, Uniform};
