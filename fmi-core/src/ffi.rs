@@ -503,6 +503,40 @@ macro_rules! entry_points {
     };
 }
 
+/// Declares the nine Model Exchange entry points that FMI 2.0 and 3.0 define alike (the same
+/// arguments in the same order; their names and C types differ), each a forward to the function
+/// of the same job in the standard's ffi module `$ffi`, and each checked against its typedef in
+/// the standard's header: `[symbol typedef]` in the order EnterEventMode,
+/// EnterContinuousTimeMode, CompletedIntegratorStep, SetTime, SetContinuousStates, the
+/// derivatives, GetEventIndicators, GetContinuousStates, GetNominalsOfContinuousStates.
+#[macro_export]
+macro_rules! me_entry_points {
+    (
+        $m:ty, $ffi:ident; $inst:ty => $status:ty; real: $real:ty, boolean: $bool:ty;
+        $([$name:ident $typedef:ident])*
+    ) => {
+        $crate::me_entry_points!(@ $m, $ffi; $inst => $status; $real, $bool; $($name)*);
+        $(const _: $typedef = Some($name);)*
+    };
+    (@ $m:ty, $ffi:ident; $inst:ty => $status:ty; $real:ty, $bool:ty;
+        $event:ident $continuous:ident $completed:ident $time:ident $set_x:ident
+        $dx:ident $z:ident $x:ident $nominals:ident) => {
+        $crate::entry_points! {
+            fn $event(c: $inst) -> $status = $ffi::enter_event_mode::<$m>(c);
+            fn $continuous(c: $inst) -> $status = $ffi::enter_continuous_time_mode::<$m>(c);
+            fn $completed(c: $inst, np: $bool, ev: *mut $bool, term: *mut $bool) -> $status
+                = $ffi::completed_integrator_step::<$m>(c, np, ev, term);
+            fn $time(c: $inst, t: $real) -> $status = $ffi::set_time::<$m>(c, t);
+            fn $set_x(c: $inst, x: *const $real, n: usize) -> $status = $ffi::set_continuous_states::<$m>(c, x, n);
+            fn $dx(c: $inst, v: *mut $real, n: usize) -> $status = $ffi::get_derivatives::<$m>(c, v, n);
+            fn $z(c: $inst, v: *mut $real, n: usize) -> $status = $ffi::get_event_indicators::<$m>(c, v, n);
+            fn $x(c: $inst, v: *mut $real, n: usize) -> $status = $ffi::get_continuous_states::<$m>(c, v, n);
+            fn $nominals(c: $inst, v: *mut $real, n: usize) -> $status
+                = $ffi::get_nominals_of_continuous_states::<$m>(c, v, n);
+        }
+    };
+}
+
 /// Declares the forwards of a standard's ffi module that need no pointer but the instance:
 /// `pub unsafe fn name<M: Model>(c, args) -> status`, which runs `inst.method(exprs)` on the
 /// instance behind `c` through the module's `with` (NULL, a foreign pointer, a panic) and maps

@@ -500,40 +500,17 @@ macro_rules! export_fmu_me {
             use $crate::ffi as i;
             use $crate::sys::*;
             $crate::__core::entry_points! {
-                fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status = i::enter_event_mode::<$m>(c);
                 fn fmi2NewDiscreteStates(c: fmi2Component, e: *mut fmi2EventInfo) -> fmi2Status
                     = i::new_discrete_states::<$m>(c, e);
-                fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status
-                    = i::enter_continuous_time_mode::<$m>(c);
-                fn fmi2CompletedIntegratorStep(
-                    c: fmi2Component,
-                    np: fmi2Boolean,
-                    ev: *mut fmi2Boolean,
-                    term: *mut fmi2Boolean,
-                ) -> fmi2Status
-                    = i::completed_integrator_step::<$m>(c, np, ev, term);
-                fn fmi2SetTime(c: fmi2Component, t: fmi2Real) -> fmi2Status = i::set_time::<$m>(c, t);
-                fn fmi2SetContinuousStates(c: fmi2Component, x: *const fmi2Real, n: usize) -> fmi2Status
-                    = i::set_continuous_states::<$m>(c, x, n);
-                fn fmi2GetDerivatives(c: fmi2Component, dx: *mut fmi2Real, n: usize) -> fmi2Status
-                    = i::get_derivatives::<$m>(c, dx, n);
-                fn fmi2GetEventIndicators(c: fmi2Component, z: *mut fmi2Real, n: usize) -> fmi2Status
-                    = i::get_event_indicators::<$m>(c, z, n);
-                fn fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2Real, n: usize) -> fmi2Status
-                    = i::get_continuous_states::<$m>(c, x, n);
-                fn fmi2GetNominalsOfContinuousStates(c: fmi2Component, x: *mut fmi2Real, n: usize) -> fmi2Status
-                    = i::get_nominals_of_continuous_states::<$m>(c, x, n);
             }
-            const _: fmi2EnterEventModeTYPE = Some(fmi2EnterEventMode);
             const _: fmi2NewDiscreteStatesTYPE = Some(fmi2NewDiscreteStates);
-            const _: fmi2EnterContinuousTimeModeTYPE = Some(fmi2EnterContinuousTimeMode);
-            const _: fmi2CompletedIntegratorStepTYPE = Some(fmi2CompletedIntegratorStep);
-            const _: fmi2SetTimeTYPE = Some(fmi2SetTime);
-            const _: fmi2SetContinuousStatesTYPE = Some(fmi2SetContinuousStates);
-            const _: fmi2GetDerivativesTYPE = Some(fmi2GetDerivatives);
-            const _: fmi2GetEventIndicatorsTYPE = Some(fmi2GetEventIndicators);
-            const _: fmi2GetContinuousStatesTYPE = Some(fmi2GetContinuousStates);
-            const _: fmi2GetNominalsOfContinuousStatesTYPE = Some(fmi2GetNominalsOfContinuousStates);
+            $crate::__core::me_entry_points! { $m, i; fmi2Component => fmi2Status; real: fmi2Real, boolean: fmi2Boolean;
+                [fmi2EnterEventMode fmi2EnterEventModeTYPE] [fmi2EnterContinuousTimeMode fmi2EnterContinuousTimeModeTYPE]
+                [fmi2CompletedIntegratorStep fmi2CompletedIntegratorStepTYPE] [fmi2SetTime fmi2SetTimeTYPE]
+                [fmi2SetContinuousStates fmi2SetContinuousStatesTYPE] [fmi2GetDerivatives fmi2GetDerivativesTYPE]
+                [fmi2GetEventIndicators fmi2GetEventIndicatorsTYPE] [fmi2GetContinuousStates fmi2GetContinuousStatesTYPE]
+                [fmi2GetNominalsOfContinuousStates fmi2GetNominalsOfContinuousStatesTYPE]
+            }
         };
     };
 }

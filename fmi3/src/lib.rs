@@ -378,7 +378,6 @@ macro_rules! export_fmu3 {
                 (vr: *const fmi3ValueReference, n: usize, o: *const fmi3Int32, v: *mut fmi3Float64, nv: usize));
             // Model Exchange (a Co-Simulation instance, or a model without it, refuses them).
             $crate::__core::entry_points! {
-                fn fmi3EnterEventMode(c: fmi3Instance) -> fmi3Status = i::enter_event_mode::<$m>(c);
                 fn fmi3UpdateDiscreteStates(
                     c: fmi3Instance,
                     a: *mut fmi3Boolean,
@@ -389,30 +388,18 @@ macro_rules! export_fmu3 {
                     g: *mut fmi3Float64,
                 ) -> fmi3Status
                     = i::update_discrete_states::<$m>(c, a, b, d, e, f, g);
-                fn fmi3EnterContinuousTimeMode(c: fmi3Instance) -> fmi3Status
-                    = i::enter_continuous_time_mode::<$m>(c);
-                fn fmi3CompletedIntegratorStep(
-                    c: fmi3Instance,
-                    np: fmi3Boolean,
-                    a: *mut fmi3Boolean,
-                    b: *mut fmi3Boolean,
-                ) -> fmi3Status
-                    = i::completed_integrator_step::<$m>(c, np, a, b);
-                fn fmi3SetTime(c: fmi3Instance, t: fmi3Float64) -> fmi3Status = i::set_time::<$m>(c, t);
-                fn fmi3SetContinuousStates(c: fmi3Instance, x: *const fmi3Float64, n: usize) -> fmi3Status
-                    = i::set_continuous_states::<$m>(c, x, n);
-                fn fmi3GetContinuousStateDerivatives(c: fmi3Instance, x: *mut fmi3Float64, n: usize) -> fmi3Status
-                    = i::get_derivatives::<$m>(c, x, n);
-                fn fmi3GetEventIndicators(c: fmi3Instance, x: *mut fmi3Float64, n: usize) -> fmi3Status
-                    = i::get_event_indicators::<$m>(c, x, n);
-                fn fmi3GetContinuousStates(c: fmi3Instance, x: *mut fmi3Float64, n: usize) -> fmi3Status
-                    = i::get_continuous_states::<$m>(c, x, n);
-                fn fmi3GetNominalsOfContinuousStates(c: fmi3Instance, x: *mut fmi3Float64, n: usize) -> fmi3Status
-                    = i::get_nominals_of_continuous_states::<$m>(c, x, n);
                 fn fmi3GetNumberOfEventIndicators(c: fmi3Instance, n: *mut usize) -> fmi3Status
                     = i::get_number_of::<$m>(c, false, n);
                 fn fmi3GetNumberOfContinuousStates(c: fmi3Instance, n: *mut usize) -> fmi3Status
                     = i::get_number_of::<$m>(c, true, n);
+            }
+            $crate::__core::me_entry_points! { $m, i; fmi3Instance => fmi3Status; real: fmi3Float64, boolean: fmi3Boolean;
+                [fmi3EnterEventMode fmi3EnterEventModeTYPE] [fmi3EnterContinuousTimeMode fmi3EnterContinuousTimeModeTYPE]
+                [fmi3CompletedIntegratorStep fmi3CompletedIntegratorStepTYPE] [fmi3SetTime fmi3SetTimeTYPE]
+                [fmi3SetContinuousStates fmi3SetContinuousStatesTYPE]
+                [fmi3GetContinuousStateDerivatives fmi3GetContinuousStateDerivativesTYPE]
+                [fmi3GetEventIndicators fmi3GetEventIndicatorsTYPE] [fmi3GetContinuousStates fmi3GetContinuousStatesTYPE]
+                [fmi3GetNominalsOfContinuousStates fmi3GetNominalsOfContinuousStatesTYPE]
             }
             // Scheduled Execution.
             const CS_ONLY: &str = "the FMU has no Scheduled Execution interface";
@@ -428,7 +415,6 @@ macro_rules! export_fmu3 {
             const _: fmi3FreeInstanceTYPE = Some(fmi3FreeInstance);
             const _: fmi3EnterInitializationModeTYPE = Some(fmi3EnterInitializationMode);
             const _: fmi3ExitInitializationModeTYPE = Some(fmi3ExitInitializationMode);
-            const _: fmi3EnterEventModeTYPE = Some(fmi3EnterEventMode);
             const _: fmi3TerminateTYPE = Some(fmi3Terminate);
             const _: fmi3ResetTYPE = Some(fmi3Reset);
             const _: fmi3GetFloat32TYPE = Some(fmi3GetFloat32);
@@ -481,14 +467,6 @@ macro_rules! export_fmu3 {
             const _: fmi3SetShiftFractionTYPE = Some(fmi3SetShiftFraction);
             const _: fmi3EvaluateDiscreteStatesTYPE = Some(fmi3EvaluateDiscreteStates);
             const _: fmi3UpdateDiscreteStatesTYPE = Some(fmi3UpdateDiscreteStates);
-            const _: fmi3EnterContinuousTimeModeTYPE = Some(fmi3EnterContinuousTimeMode);
-            const _: fmi3CompletedIntegratorStepTYPE = Some(fmi3CompletedIntegratorStep);
-            const _: fmi3SetTimeTYPE = Some(fmi3SetTime);
-            const _: fmi3SetContinuousStatesTYPE = Some(fmi3SetContinuousStates);
-            const _: fmi3GetContinuousStateDerivativesTYPE = Some(fmi3GetContinuousStateDerivatives);
-            const _: fmi3GetEventIndicatorsTYPE = Some(fmi3GetEventIndicators);
-            const _: fmi3GetContinuousStatesTYPE = Some(fmi3GetContinuousStates);
-            const _: fmi3GetNominalsOfContinuousStatesTYPE = Some(fmi3GetNominalsOfContinuousStates);
             const _: fmi3GetNumberOfEventIndicatorsTYPE = Some(fmi3GetNumberOfEventIndicators);
             const _: fmi3GetNumberOfContinuousStatesTYPE = Some(fmi3GetNumberOfContinuousStates);
             const _: fmi3EnterStepModeTYPE = Some(fmi3EnterStepMode);
