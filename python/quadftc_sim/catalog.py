@@ -76,6 +76,7 @@ class Spec:
         if self._schedule is None:
             [j] = json_lines(self.catalog.call(["schedule", "--inputs", "-"], json.dumps(self.entry)))
             j["index"] = {t: k for k, t in enumerate(j["time"])}
+            j["changes"] = _changes(j["inputs"])
             self._schedule = j
         return self._schedule
 
@@ -88,11 +89,12 @@ class Spec:
         return out
 
     def script(self, t: float) -> list:
-        """The scripted inputs at the communication point t: [(side, name, value)]."""
+        """The scripted inputs that take a value at the communication point t: [(side, name,
+        value)], each at its first point and then where it changes (an FMU holds an input until
+        it is set again, so the flight is the same as with every input set at every point, at a
+        fraction of fmpy's calls)."""
         s = self.schedule()
-        k = s["index"][t]
-        return [(i["side"], i["name"], i["values"][k - i["from"]] if "values" in i else i["value"])
-                for i in s["inputs"] if k >= i["from"]]
+        return s["changes"].get(s["index"][t], [])
 
     def run(self, ctrl_fmu: Path | None = None, plant_fmu: Path | None = None, record: list[str] | None = None,
             validate: bool = True, outputs_first: bool = False) -> Trace:
@@ -153,3 +155,18 @@ class Catalog:
 @lru_cache(maxsize=8)
 def _load(directory: str, binary: Path | None) -> Catalog:
     return Catalog(directory, binary)
+
+
+def _changes(inputs: list) -> dict:
+    """{point: [(side, name, value)]}: each scripted input at its first point and where its value
+    changes."""
+    out: dict = {}
+    for i in inputs:
+        key, first = (i["side"], i["name"]), i["from"]
+        if "values" not in i:
+            out.setdefault(first, []).append((*key, i["value"]))
+            continue
+        v = np.asarray(i["values"], dtype=float)
+        for j in np.concatenate(([0], np.flatnonzero(v[1:] != v[:-1]) + 1)):
+            out.setdefault(first + int(j), []).append((*key, i["values"][j]))
+    return out
