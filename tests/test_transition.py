@@ -48,7 +48,8 @@ def test_the_model_is_the_plant(flown, name):
 
 def test_the_optimum_beats_the_transition_it_starts_from(flown, tmp_path):
     spec, trace, v = flown["long_steps_total"]
-    P = problem(spec, trace, v, horizon=0.6)
+    # 0.5 s holds the controller's whole drop (19 mm; 10 mm at 0.4 s) at a third of 0.6 s's solve
+    P = problem(spec, trace, v, horizon=0.5)
     phi = substep(P)
     flight = fly(P, phi, P.held)
     ctrl = float(np.max(P.x0[2] - flight[:, 2]))
@@ -68,7 +69,8 @@ def test_the_optimum_beats_the_transition_it_starts_from(flown, tmp_path):
 
 def test_a_recovered_optimum_ends_recovered(flown):
     spec, trace, v = flown["long_steps_total"]
-    P = problem(spec, trace, v, horizon=1.0)
+    # recovered by 0.7 s after the fault (a fifth of the solve of 1 s, which ends recovered too)
+    P = problem(spec, trace, v, horizon=0.7)
     r = optimise(P, substep(P), P.held, recovered=True, exact=True)
     assert r["converged"], r["status"]
     end = r["states"][-1]
