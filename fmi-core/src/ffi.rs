@@ -152,7 +152,7 @@ pub unsafe fn category_names<'a>(cats: *const *const c_char, n: usize) -> Result
 type Handle = *mut c_void;
 
 fn handle<D: Dialect>(s: Handle) -> Result<FmuState, String> {
-    FmuState::from_addr(s as usize).ok_or_else(|| format!("{} is NULL", D::FMU_STATE))
+    FmuState::passed::<D>(s as usize)
 }
 
 /// A standard's C Boolean: fmi2Boolean (an int, fmi2True = 1) or fmi3Boolean (a bool).

@@ -71,6 +71,11 @@ impl FmuState {
     pub fn from_addr(a: usize) -> Option<Self> {
         std::num::NonZeroUsize::new(a).map(FmuState)
     }
+    /// The state of an address the importer passed, or the error that names the standard's
+    /// handle ("FMUstate is NULL", "FMUState is NULL").
+    pub fn passed<D: crate::Dialect>(a: usize) -> Result<Self, String> {
+        Self::from_addr(a).ok_or_else(|| format!("{} is NULL", D::FMU_STATE))
+    }
 }
 
 /// Everything an FMU state holds: enough to continue exactly where it was saved. The same

@@ -127,10 +127,6 @@ fn n_values(vrs: &[u32], n: usize) -> Body<()> {
     Err(format!("nValues = {n}, but the {k} value references are scalars and need {k} values"))
 }
 
-fn handle(addr: usize) -> Body<FmuState> {
-    FmuState::from_addr(addr).ok_or_else(|| "FMUState is NULL".to_string())
-}
-
 /// Debug logging and Model Exchange's vectors: the core's safe API of the calls both standards
 /// share ([`fmi_core::Shared`]).
 impl<M: Model> fmi_core::Shared<M, Fmi3> for Instance<M> {
@@ -446,14 +442,14 @@ impl<M: Model> Instance<M> {
     /// fmi3GetFMUState: a new state (`into` = None, a NULL *FMUState) or `into` overwritten.
     pub fn get_fmu_state(&mut self, into: Option<usize>) -> Result<usize, Error> {
         self.core.call(Call::GetFmuState, |c| {
-            let into = into.map(handle).transpose()?;
+            let into = into.map(FmuState::passed::<Fmi3>).transpose()?;
             Ok(c.get_fmu_state(into)?.addr())
         })
     }
 
     /// fmi3SetFMUState; it also recovers an instance from the error state.
     pub fn set_fmu_state(&mut self, addr: usize) -> Result<(), Error> {
-        self.core.call(Call::SetFmuState, |c| c.set_fmu_state(handle(addr)?))
+        self.core.call(Call::SetFmuState, |c| c.set_fmu_state(FmuState::passed::<Fmi3>(addr)?))
     }
 
     /// fmi3FreeFMUState; None (NULL) is ignored.
@@ -462,11 +458,12 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn serialized_fmu_state_size(&mut self, addr: usize) -> Result<usize, Error> {
-        self.core.call(Call::SerializedFmuStateSize, |c| Ok(c.serialize_fmu_state(handle(addr)?)?.len()))
+        self.core
+            .call(Call::SerializedFmuStateSize, |c| Ok(c.serialize_fmu_state(FmuState::passed::<Fmi3>(addr)?)?.len()))
     }
 
     pub fn serialize_fmu_state(&mut self, addr: usize) -> Result<Vec<u8>, Error> {
-        self.core.call(Call::SerializeFmuState, |c| c.serialize_fmu_state(handle(addr)?))
+        self.core.call(Call::SerializeFmuState, |c| c.serialize_fmu_state(FmuState::passed::<Fmi3>(addr)?))
     }
 
     /// fmi3DeserializeFMUState: a new state of this instance, checked by the core.

@@ -114,6 +114,8 @@ fn a_failed_step_and_a_panic_are_errors_and_a_state_recovers() {
     i.do_step(0.0, 0.1, false).unwrap();
     i.free_fmu_state(Some(s)).unwrap();
     assert!(i.set_fmu_state(s).is_err(), "a freed state");
+    assert!(i.set_fmu_state(0).is_err());
+    assert_eq!(last(&log), "fmi3SetFMUState: FMUState is NULL");
 }
 
 #[test]
