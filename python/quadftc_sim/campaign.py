@@ -104,6 +104,16 @@ VEHICLE_SCALING = {"m": 3, "L": 1, "Ix": 5, "Iy": 5, "Iz": 5, "b": 4, "d": 5, "J
                    "K1": 4, "K2": 4, "K3": 4, "K4": 2, "K5": 2, "K6": 2}
 
 
+def mass_ratio_draw(rng: np.random.Generator, bounds: tuple[float, float] | None) -> float:
+    """A vehicle's mass ratio, log-uniform over `bounds` (1 without them). The logarithm and the
+    exponential are the C library's (math), not numpy's: numpy's exp changed in its last bit
+    between releases (2.4.6 draws case 25 of seed 3 one ulp from what earlier ones drew), and a
+    campaign seed must draw the same cases whatever numpy is installed."""
+    if not bounds:
+        return 1.0
+    return math.exp(rng.uniform(math.log(bounds[0]), math.log(bounds[1])))
+
+
 def scaled_vehicle(paper: dict, mu: float) -> dict:
     """The paper's vehicle parameters (`paper`, by name) scaled to mass ratio mu."""
     lam = mu ** (1.0 / 3.0)
@@ -211,7 +221,7 @@ def draw_cases(n: int, seed: int, m: float, g: float, tell: bool, window=(10.0, 
         step = STEPS[int(rng.integers(0, len(STEPS)))]
         noise = bool(rng.random() < 0.5)
         flight = list(FLIGHTS)[int(rng.integers(0, len(FLIGHTS)))]
-        mu = float(np.exp(rng_vehicle.uniform(*np.log(vehicle_mass)))) if vehicle_mass else 1.0
+        mu = mass_ratio_draw(rng_vehicle, vehicle_mass)
         f_max = k * hover * mu
         entry = {
             "name": f"case-{i}",
@@ -293,7 +303,7 @@ def draw_healthy_cases(n: int, seed: int, m: float, g: float, tell: bool, noise:
         step = STEPS[int(rng.integers(0, len(STEPS)))]
         noise_class, u = int(rng.integers(0, 3)), float(rng.uniform(1.0, 3.0))
         scale = (0.0, 1.0, u)[noise_class]
-        mu = float(np.exp(rng_vehicle.uniform(*np.log(vehicle_mass)))) if vehicle_mass else 1.0
+        mu = mass_ratio_draw(rng_vehicle, vehicle_mass)
         f_max = k * hover * mu
         steps = [a for kind, a in adds if kind == "step"]
         ramps = [a for kind, a in adds if kind == "ramp"]

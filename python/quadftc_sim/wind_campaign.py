@@ -111,7 +111,7 @@ def draw_wind_cases(n: int, seed: int, m: float, g: float, tell: bool, healthy: 
                     after: float = 20.0, vehicle_mass=None, vehicle: dict | None = None, k_lin: float = 0.01) -> list[dict]:
     """The wind classes' cases (WIND_CASE_FIELDS and the catalogue entry under "entry"): see the
     module's text. Every case takes the same draws, fault or healthy."""
-    from .campaign import STEPS, TELL_STEP, scaled_vehicle
+    from .campaign import STEPS, TELL_STEP, mass_ratio_draw, scaled_vehicle
 
     base = 30 if healthy else 20
     rng = np.random.Generator(np.random.PCG64([seed, base]))
@@ -134,7 +134,7 @@ def draw_wind_cases(n: int, seed: int, m: float, g: float, tell: bool, healthy: 
         mass_ratio = float(rng.uniform(0.9, 1.1))
         step = STEPS[int(rng.integers(0, len(STEPS)))]
         noise = bool(rng.random() < 0.5)
-        mu = float(np.exp(rng_vehicle.uniform(*np.log(vehicle_mass)))) if vehicle_mass else 1.0
+        mu = mass_ratio_draw(rng_vehicle, vehicle_mass)
         f_max = k * hover * mu
         plant = {"F_max": f_max, "motor_tau": tau, "m": m * mass_ratio, "seed": i}
         if asym:
