@@ -10,6 +10,7 @@ use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Mutex;
 
 mod dist;
 mod fmi3;
@@ -122,6 +123,10 @@ fn is_root() -> bool {
 }
 
 fn apt_install(pkgs: &[&str]) -> R {
+    // One apt-get at a time: `cargo xtask test` makes the Python environment beside the builds,
+    // and two dpkg runs would fail on dpkg's lock.
+    static APT: Mutex<()> = Mutex::new(());
+    let _one = APT.lock().unwrap_or_else(|e| e.into_inner());
     let sudo: &[&str] = if is_root() { &[] } else { &["sudo"] };
     let mut upd = Command::new(sudo.first().copied().unwrap_or("apt-get"));
     if !sudo.is_empty() {
@@ -299,10 +304,12 @@ fn test(extra: &[String]) -> R {
     // The tests and the host tools first, in one build with the workspace's features (fmi-sys
     // needs libclang); the FMUs' packaging and the checks below then run those tools as built.
     ensure_system_deps()?;
+    // The Python environment (pip: downloads and unpacking, little CPU) is made beside the builds.
+    let venv = std::thread::spawn(ensure_venv);
     run(cargo().args(["test", "--release", "--no-run", "--workspace", "--target-dir"]).arg(fmu_target()))?;
     WORKSPACE_BUILT.store(true, Ordering::Relaxed);
     fmu(&[])?;
-    let py = ensure_venv()?;
+    let py = venv.join().map_err(|_| "making the Python environment panicked")??;
     run(cargo().args(["test", "--release", "--workspace", "--target-dir"]).arg(fmu_target()).env(FMUS_READY, "1"))?;
     // The wine tests (after the unit tests, which check the packaged DLLs), then qemu's.
     win64::test()?;
