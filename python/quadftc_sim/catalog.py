@@ -88,13 +88,13 @@ class Spec:
         out[i["from"]:] = i["values"] if "values" in i else i["value"]
         return out
 
-    def script(self, t: float) -> list:
-        """The scripted inputs that take a value at the communication point t: [(side, name,
-        value)], each at its first point and then where it changes (an FMU holds an input until
+    def script(self, t: float) -> tuple:
+        """The scripted inputs that take a value at the communication point t: ((side, name,
+        value), ...), each at its first point and then where it changes (an FMU holds an input until
         it is set again, so the flight is the same as with every input set at every point, at a
         fraction of fmpy's calls)."""
         s = self.schedule()
-        return s["changes"].get(s["index"][t], [])
+        return s["changes"].get(s["index"][t], ())
 
     def run(self, ctrl_fmu: Path | None = None, plant_fmu: Path | None = None, record: list[str] | None = None,
             validate: bool = True, outputs_first: bool = False) -> Trace:
@@ -158,8 +158,8 @@ def _load(directory: str, binary: Path | None) -> Catalog:
 
 
 def _changes(inputs: list) -> dict:
-    """{point: [(side, name, value)]}: each scripted input at its first point and where its value
-    changes."""
+    """{point: ((side, name, value), ...)}: each scripted input at its first point and where its
+    value changes (tuples: a caller cannot change the schedule it is handed)."""
     out: dict = {}
     for i in inputs:
         key, first = (i["side"], i["name"]), i["from"]
@@ -169,4 +169,4 @@ def _changes(inputs: list) -> dict:
         v = np.asarray(i["values"], dtype=float)
         for j in np.concatenate(([0], np.flatnonzero(v[1:] != v[:-1]) + 1)):
             out.setdefault(first + int(j), []).append((*key, i["values"][j]))
-    return out
+    return {k: tuple(v) for k, v in out.items()}
