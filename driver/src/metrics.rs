@@ -4,7 +4,7 @@
 
 use serde::Serialize;
 
-use crate::catalog::{Bound, Spec};
+use crate::catalog::{Bound, Spec, Windows};
 use crate::Trace;
 
 /// The outputs the metrics read (`quadsim metrics --columns`).
@@ -67,82 +67,155 @@ pub struct Metrics {
     pub outcome: String,
 }
 
+/// The columns and the reference of one run, and the windows' times (absolute).
+struct Run<'a> {
+    t: &'a [f64],
+    z: &'a [f64],
+    x: &'a [f64],
+    y: &'a [f64],
+    phi: &'a [f64],
+    theta: &'a [f64],
+    failed: &'a [f64],
+    active: &'a [f64],
+    cmds: [&'a [f64]; 4],
+    levels: [&'a [f64]; 4],
+    refs: Vec<[f64; 9]>,
+    /// the fault's time (infinite without one), the start of the settled window, the last time
+    tf: f64,
+    t_settle: f64,
+    stop: f64,
+}
+
+impl<'a> Run<'a> {
+    fn new(spec: &Spec, tr: &'a Trace) -> Run<'a> {
+        let t = tr.time.as_slice();
+        let tf = spec.fault_time().unwrap_or(f64::INFINITY);
+        let settle = spec.windows.settle;
+        Run {
+            t,
+            z: tr.col("z"),
+            x: tr.col("x"),
+            y: tr.col("y"),
+            phi: tr.col("phi"),
+            theta: tr.col("theta"),
+            failed: tr.col("failed_rotor"),
+            active: tr.col("ftc_active"),
+            cmds: ["F_cmd_1", "F_cmd_2", "F_cmd_3", "F_cmd_4"].map(|c| tr.col(c)),
+            levels: ["fault_level_1", "fault_level_2", "fault_level_3", "fault_level_4"].map(|c| tr.col(c)),
+            refs: t.iter().map(|&ti| spec.reference_at(ti)).collect(),
+            tf,
+            t_settle: if tf.is_finite() { tf + settle } else { settle },
+            stop: *t.last().unwrap_or(&0.0),
+        }
+    }
+
+    /// The horizontal distance from the reference at sample k.
+    fn horiz(&self, k: usize) -> f64 {
+        ((self.x[k] - self.refs[k][0]).powi(2) + (self.y[k] - self.refs[k][1]).powi(2)).sqrt()
+    }
+
+    /// The tilt of the thrust axis from the vertical at sample k (degrees).
+    fn tilt(&self, k: usize) -> f64 {
+        (self.phi[k].cos() * self.theta[k].cos()).clamp(-1.0, 1.0).acos().to_degrees()
+    }
+
+    /// The altitude error at sample k.
+    fn alt_err(&self, k: usize) -> f64 {
+        self.z[k] - self.refs[k][2]
+    }
+}
+
+/// The sums one pass over the samples leaves for the means (horizontal RMS over the window
+/// after the fault, mean horizontal error over the final window) and the last time the altitude
+/// left the recovery band.
+#[derive(Default)]
+struct Sums {
+    n_rms: usize,
+    rms: f64,
+    n_final: usize,
+    final_err: f64,
+    last_bad: Option<f64>,
+}
+
 impl Metrics {
     pub fn of_spec(spec: &Spec, tr: &Trace) -> Metrics {
-        let w = &spec.windows;
-        let t = &tr.time;
-        let z = tr.col("z");
-        let (x, y) = (tr.col("x"), tr.col("y"));
-        let (phi, theta) = (tr.col("phi"), tr.col("theta"));
-        let psi_dot = tr.col("psi_dot");
-        let failed = tr.col("failed_rotor");
-        let active = tr.col("ftc_active");
-        let cmds = ["F_cmd_1", "F_cmd_2", "F_cmd_3", "F_cmd_4"].map(|c| tr.col(c));
-        let levels = ["fault_level_1", "fault_level_2", "fault_level_3", "fault_level_4"].map(|c| tr.col(c));
-        let tf = spec.fault_time().unwrap_or(f64::INFINITY);
-        let t_settle = if tf.is_finite() { tf + w.settle } else { w.settle };
-        let refs: Vec<[f64; 9]> = t.iter().map(|&ti| spec.reference_at(ti)).collect();
-        let hx = |k: usize| ((x[k] - refs[k][0]).powi(2) + (y[k] - refs[k][1]).powi(2)).sqrt();
-        let tilt = |k: usize| (phi[k].cos() * theta[k].cos()).clamp(-1.0, 1.0).acos().to_degrees();
+        let run = Run::new(spec, tr);
         let mut m = Metrics {
             min_cmd: f64::INFINITY,
             max_cmd: f64::NEG_INFINITY,
             max_fault_level: f64::NEG_INFINITY,
             ..Default::default()
         };
-        let stop = *t.last().unwrap_or(&0.0);
-        let (mut n_rms, mut rms, mut n10, mut s10) = (0usize, 0.0, 0usize, 0.0);
-        let mut last_bad = None;
-        for k in 0..t.len() {
-            for c in &cmds {
-                m.min_cmd = m.min_cmd.min(c[k]);
-                m.max_cmd = m.max_cmd.max(c[k]);
-            }
-            for l in &levels {
-                m.max_fault_level = m.max_fault_level.max(l[k]);
-            }
-            if m.first_flag_time.is_none() && failed[k] != 0.0 {
-                m.first_flag_time = Some(t[k]);
-                m.first_flag_rotor = failed[k] as i32;
-            }
-            let zr = refs[k][2];
-            if t[k] >= t_settle {
-                m.max_alt_err_after_1s = m.max_alt_err_after_1s.max((z[k] - zr).abs());
-            }
-            if t[k] >= tf {
-                if m.detection_time.is_none() && failed[k] != 0.0 {
-                    m.detection_time = Some(t[k] - tf);
-                    m.detected_rotor = failed[k] as i32;
-                }
-                if m.switch_time.is_none() && active[k] != 0.0 {
-                    m.switch_time = Some(t[k] - tf);
-                }
-                m.max_alt_drop = m.max_alt_drop.max(zr - z[k]);
-                if (z[k] - zr).abs() > w.recovery_band {
-                    last_bad = Some(t[k]);
-                }
-                let e = hx(k);
-                m.max_horiz_exc = m.max_horiz_exc.max(e);
-                if t[k] <= tf + w.horiz_window {
-                    rms += e * e;
-                    n_rms += 1;
-                    m.horiz_max_after_fault = m.horiz_max_after_fault.max(e);
-                    if (z[k] - zr).abs() > w.lost_band {
-                        m.lost = true;
-                    }
-                }
-            }
-            if t[k] >= w.tilt_from {
-                m.max_tilt_deg = m.max_tilt_deg.max(tilt(k));
-            }
-            if t[k] >= stop - w.final_window {
-                s10 += hx(k);
-                n10 += 1;
+        let mut sums = Sums::default();
+        for k in 0..run.t.len() {
+            m.sample(&run, &spec.windows, k, &mut sums);
+        }
+        m.summarize(spec, tr, &run, &sums);
+        m
+    }
+
+    /// What sample k adds to the extremes, the first events and the sums.
+    fn sample(&mut self, r: &Run, w: &Windows, k: usize, sums: &mut Sums) {
+        let (t, failed) = (r.t[k], r.failed[k]);
+        for c in &r.cmds {
+            self.min_cmd = self.min_cmd.min(c[k]);
+            self.max_cmd = self.max_cmd.max(c[k]);
+        }
+        for l in &r.levels {
+            self.max_fault_level = self.max_fault_level.max(l[k]);
+        }
+        if self.first_flag_time.is_none() && failed != 0.0 {
+            self.first_flag_time = Some(t);
+            self.first_flag_rotor = failed as i32;
+        }
+        if t >= r.t_settle {
+            self.max_alt_err_after_1s = self.max_alt_err_after_1s.max(r.alt_err(k).abs());
+        }
+        if t >= r.tf {
+            self.after_fault(r, w, k, sums);
+        }
+        if t >= w.tilt_from {
+            self.max_tilt_deg = self.max_tilt_deg.max(r.tilt(k));
+        }
+        if t >= r.stop - w.final_window {
+            sums.final_err += r.horiz(k);
+            sums.n_final += 1;
+        }
+    }
+
+    /// What sample k, at or after the fault, adds.
+    fn after_fault(&mut self, r: &Run, w: &Windows, k: usize, sums: &mut Sums) {
+        let (t, tf) = (r.t[k], r.tf);
+        if self.detection_time.is_none() && r.failed[k] != 0.0 {
+            self.detection_time = Some(t - tf);
+            self.detected_rotor = r.failed[k] as i32;
+        }
+        if self.switch_time.is_none() && r.active[k] != 0.0 {
+            self.switch_time = Some(t - tf);
+        }
+        self.max_alt_drop = self.max_alt_drop.max(r.refs[k][2] - r.z[k]);
+        if r.alt_err(k).abs() > w.recovery_band {
+            sums.last_bad = Some(t);
+        }
+        let e = r.horiz(k);
+        self.max_horiz_exc = self.max_horiz_exc.max(e);
+        if t <= tf + w.horiz_window {
+            sums.rms += e * e;
+            sums.n_rms += 1;
+            self.horiz_max_after_fault = self.horiz_max_after_fault.max(e);
+            if r.alt_err(k).abs() > w.lost_band {
+                self.lost = true;
             }
         }
-        m.recovery_time = if tf.is_finite() { Some(last_bad.map_or(0.0, |tb| tb - tf)) } else { None };
-        m.horiz_rms_after_fault = if n_rms > 0 { (rms / n_rms as f64).sqrt() } else { 0.0 };
-        m.mean_horiz_err_last10 = if n10 > 0 { s10 / n10 as f64 } else { 0.0 };
+    }
+
+    /// The means, the detection, the run's end and its outcome, after the pass.
+    fn summarize(&mut self, spec: &Spec, tr: &Trace, r: &Run, sums: &Sums) {
+        let (w, t, tf, stop) = (&spec.windows, r.t, r.tf, r.stop);
+        self.recovery_time = if tf.is_finite() { Some(sums.last_bad.map_or(0.0, |tb| tb - tf)) } else { None };
+        self.horiz_rms_after_fault = if sums.n_rms > 0 { (sums.rms / sums.n_rms as f64).sqrt() } else { 0.0 };
+        self.mean_horiz_err_last10 = if sums.n_final > 0 { sums.final_err / sums.n_final as f64 } else { 0.0 };
+        let psi_dot = tr.col("psi_dot");
         let mean = |a: f64, b: f64| {
             let (mut s, mut n) = (0.0, 0usize);
             for k in (0..t.len()).filter(|&k| t[k] >= a && t[k] < b) {
@@ -151,43 +224,44 @@ impl Metrics {
             }
             s / n.max(1) as f64
         };
-        m.final_yaw_rate = mean(stop - w.yaw_window, stop + 1.0);
-        m.yaw_rate_prev = mean(stop - 2.0 * w.yaw_window, stop - w.yaw_window);
+        self.final_yaw_rate = mean(stop - w.yaw_window, stop + 1.0);
+        self.yaw_rate_prev = mean(stop - 2.0 * w.yaw_window, stop - w.yaw_window);
         let rotor = spec.rotor().map_or(0, |r| r as i32);
-        m.detected = m.first_flag_rotor == rotor && rotor != 0 && m.first_flag_time.is_some_and(|f| f >= tf - 1e-9);
-        m.false_alarm = m.first_flag_time.is_some() && !m.detected;
+        self.detected =
+            self.first_flag_rotor == rotor && rotor != 0 && self.first_flag_time.is_some_and(|f| f >= tf - 1e-9);
+        self.false_alarm = self.first_flag_time.is_some() && !self.detected;
         let finite = tr.cols.iter().all(|c| c.iter().all(|v| v.is_finite()));
-        m.crashed = tr.col("crashed").iter().any(|&c| c != 0.0);
-        m.lost |= m.crashed || !finite;
-        m.stable = finite
-            && !m.crashed
-            && (0..t.len())
-                .filter(|&k| t[k] >= stop - w.final_window)
-                .all(|k| (z[k] - refs[k][2]).abs() < w.stable_band);
+        self.crashed = tr.col("crashed").iter().any(|&c| c != 0.0);
+        self.lost |= self.crashed || !finite;
+        self.stable = finite
+            && !self.crashed
+            && (0..t.len()).filter(|&k| t[k] >= stop - w.final_window).all(|k| r.alt_err(k).abs() < w.stable_band);
         let last = t.len() - 1;
-        m.impact_speed = tr.col("impact_speed")[last];
-        m.final_tilt_deg = tilt(last);
-        m.outcome = if spec.ctrl_flag("land_after_fault") {
-            if m.crashed {
+        self.impact_speed = tr.col("impact_speed")[last];
+        self.final_tilt_deg = r.tilt(last);
+        self.outcome = self.outcome_of(spec, tr.col("on_ground")[last] != 0.0).into();
+    }
+
+    fn outcome_of(&self, spec: &Spec, on_ground: bool) -> &'static str {
+        if spec.ctrl_flag("land_after_fault") {
+            if self.crashed {
                 "crashed"
-            } else if tr.col("on_ground")[last] != 0.0 {
+            } else if on_ground {
                 "landed"
             } else {
                 "airborne"
             }
-        } else if m.lost {
+        } else if self.lost {
             "lost"
-        } else if m.mean_horiz_err_last10 > w.runaway {
+        } else if self.mean_horiz_err_last10 > spec.windows.runaway {
             // DESIGN's "stable" and "lost" look at the altitude only; a vehicle that holds
             // altitude but ends far off its reference has not been held either.
             "runs away"
-        } else if m.stable {
+        } else if self.stable {
             "stable"
         } else {
             "unstable"
         }
-        .into();
-        m
     }
 
     /// The metrics as JSON (None and non-finite numbers become null).
