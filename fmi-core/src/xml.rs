@@ -9,7 +9,7 @@ pub use quick_xml::Writer;
 
 use crate::logging::STANDARD_CATEGORIES;
 use crate::model::{
-    Causality, DependencyKind, Enumeration, Initial, Model, ModelInfo, Start, Type, Variability, Variable,
+    Causality, DependencyKind, Enumeration, Initial, Model, ModelInfo, Start, Terminal, Type, Variability, Variable,
 };
 use crate::units;
 
@@ -54,90 +54,112 @@ pub fn check_table<M: Model>() -> Result<(), String> {
         if !names.insert(v.name) {
             return Err(format!("variable name {} is used twice", v.name));
         }
-        if v.description.is_empty() {
-            return Err(format!("variable {} has no description", v.name));
-        }
-        let n = v.description.chars().count();
-        if n > MAX_DESCRIPTION {
-            return Err(format!(
-                "variable {}: its description has {n} characters, more than {MAX_DESCRIPTION} (move the rest to details)",
-                v.name
-            ));
-        }
+        check_description(v)?;
         check_enumeration(vars, v)?;
-        if let Some(d) = v.display_unit {
-            let unit = match v.ty {
-                Type::Real { unit, .. } => unit,
-                _ => return Err(format!("variable {}: a display unit, but it is not a Real", v.name)),
-            };
-            if !units::display_units(unit).any(|(n, _)| n == d) {
-                return Err(format!("variable {}: display unit {d} is not one of unit {unit}'s", v.name));
-            }
-        }
-        if let Type::Real { unit, .. } = v.ty {
-            if units::exponents(unit).is_none() {
-                return Err(format!("variable {} has unit {unit:?}, which fmi_core::units does not define", v.name));
-            }
-        }
-        if v.variability == Variability::Continuous && !matches!(v.ty, Type::Real { .. }) {
-            return Err(format!("variable {} is continuous but not Real", v.name));
-        }
-        let needs_start =
-            matches!(v.effective_initial(), Some(Initial::Exact | Initial::Approx)) || v.causality == Causality::Input;
-        if needs_start != v.start.is_some() {
-            return Err(format!(
-                "variable {}: start value {} (causality {:?}, initial {:?})",
-                v.name,
-                if needs_start { "required" } else { "forbidden" },
-                v.causality,
-                v.effective_initial()
-            ));
-        }
-        let ok = match v.causality {
-            Causality::Parameter => matches!(v.variability, Variability::Fixed | Variability::Tunable),
-            Causality::Input | Causality::Output => {
-                matches!(v.variability, Variability::Discrete | Variability::Continuous)
-                    || (v.causality == Causality::Output && v.variability == Variability::Constant)
-            }
-            _ => true,
-        };
-        if !ok {
-            return Err(format!(
-                "variable {}: causality {:?} with variability {:?} is not allowed",
-                v.name, v.causality, v.variability
-            ));
-        }
-        let start_ty_ok = matches!(
-            (v.start, v.ty),
-            (None, _)
-                | (Some(Start::Real(_)), Type::Real { .. })
-                | (Some(Start::Integer(_)), Type::Integer { .. })
-                | (Some(Start::Boolean(_)), Type::Boolean)
-                | (Some(Start::String(_)), Type::String)
-        );
-        if !start_ty_ok {
-            return Err(format!("variable {}: start value of the wrong type", v.name));
-        }
-        if (v.dependencies.is_some() || v.dependencies_kind.is_some()) && !v.is_output() {
-            return Err(format!("variable {}: dependencies declared, but it is not an output", v.name));
-        }
-        if (v.initial_dependencies.is_some() || v.initial_dependencies_kind.is_some()) && !v.is_initial_unknown() {
-            return Err(format!(
-                "variable {}: initial dependencies declared, but it is not an initial unknown",
-                v.name
-            ));
-        }
-        check_dependencies(vars, v, "Outputs", v.dependencies, v.dependencies_kind, Variable::is_output_known)?;
-        check_dependencies(
-            vars,
-            v,
-            "InitialUnknowns",
-            v.initial_dependencies,
-            v.initial_dependencies_kind,
-            Variable::is_initial_known,
-        )?;
+        check_units(v)?;
+        check_start_and_kind(v)?;
+        check_dependency_lists(vars, v)?;
     }
     Ok(())
+}
+
+/// A description, short enough for one line of a tool's dialog.
+fn check_description(v: &Variable) -> Result<(), String> {
+    if v.description.is_empty() {
+        return Err(format!("variable {} has no description", v.name));
+    }
+    let n = v.description.chars().count();
+    if n > MAX_DESCRIPTION {
+        return Err(format!(
+            "variable {}: its description has {n} characters, more than {MAX_DESCRIPTION} (move the rest to details)",
+            v.name
+        ));
+    }
+    Ok(())
+}
+
+/// A Real's unit is one fmi_core::units defines, and a display unit one of that unit's.
+fn check_units(v: &Variable) -> Result<(), String> {
+    if let Some(d) = v.display_unit {
+        let unit = match v.ty {
+            Type::Real { unit, .. } => unit,
+            _ => return Err(format!("variable {}: a display unit, but it is not a Real", v.name)),
+        };
+        if !units::display_units(unit).any(|(n, _)| n == d) {
+            return Err(format!("variable {}: display unit {d} is not one of unit {unit}'s", v.name));
+        }
+    }
+    if let Type::Real { unit, .. } = v.ty {
+        if units::exponents(unit).is_none() {
+            return Err(format!("variable {} has unit {unit:?}, which fmi_core::units does not define", v.name));
+        }
+    }
+    Ok(())
+}
+
+/// Variability against type and causality, and a start value where (and of the type) the
+/// combination requires one.
+fn check_start_and_kind(v: &Variable) -> Result<(), String> {
+    if v.variability == Variability::Continuous && !matches!(v.ty, Type::Real { .. }) {
+        return Err(format!("variable {} is continuous but not Real", v.name));
+    }
+    let needs_start =
+        matches!(v.effective_initial(), Some(Initial::Exact | Initial::Approx)) || v.causality == Causality::Input;
+    if needs_start != v.start.is_some() {
+        return Err(format!(
+            "variable {}: start value {} (causality {:?}, initial {:?})",
+            v.name,
+            if needs_start { "required" } else { "forbidden" },
+            v.causality,
+            v.effective_initial()
+        ));
+    }
+    let ok = match v.causality {
+        Causality::Parameter => matches!(v.variability, Variability::Fixed | Variability::Tunable),
+        Causality::Input | Causality::Output => {
+            matches!(v.variability, Variability::Discrete | Variability::Continuous)
+                || (v.causality == Causality::Output && v.variability == Variability::Constant)
+        }
+        _ => true,
+    };
+    if !ok {
+        return Err(format!(
+            "variable {}: causality {:?} with variability {:?} is not allowed",
+            v.name, v.causality, v.variability
+        ));
+    }
+    let start_ty_ok = matches!(
+        (v.start, v.ty),
+        (None, _)
+            | (Some(Start::Real(_)), Type::Real { .. })
+            | (Some(Start::Integer(_)), Type::Integer { .. })
+            | (Some(Start::Boolean(_)), Type::Boolean)
+            | (Some(Start::String(_)), Type::String)
+    );
+    if !start_ty_ok {
+        return Err(format!("variable {}: start value of the wrong type", v.name));
+    }
+    Ok(())
+}
+
+/// Dependencies only on an output, initial dependencies only on an initial unknown, each
+/// naming variables the list may hold.
+fn check_dependency_lists(vars: &[Variable], v: &Variable) -> Result<(), String> {
+    if (v.dependencies.is_some() || v.dependencies_kind.is_some()) && !v.is_output() {
+        return Err(format!("variable {}: dependencies declared, but it is not an output", v.name));
+    }
+    if (v.initial_dependencies.is_some() || v.initial_dependencies_kind.is_some()) && !v.is_initial_unknown() {
+        return Err(format!("variable {}: initial dependencies declared, but it is not an initial unknown", v.name));
+    }
+    check_dependencies(vars, v, "Outputs", v.dependencies, v.dependencies_kind, Variable::is_output_known)?;
+    check_dependencies(
+        vars,
+        v,
+        "InitialUnknowns",
+        v.initial_dependencies,
+        v.initial_dependencies_kind,
+        Variable::is_initial_known,
+    )
 }
 
 /// An enumeration's rules: on an Integer with the items' range, items consecutive from the first
@@ -596,97 +618,9 @@ pub fn documentation_html_for<M: Model>(
     type_name: impl Fn(&Variable) -> String,
 ) -> String {
     let info = M::info();
-    let mut rows = String::new();
-    for v in M::variables() {
-        let (unit, range) = match v.ty {
-            Type::Real { unit, min, max } => {
-                let shown = v.display_unit.map(|d| format!("{unit} (shown in {d})")).unwrap_or(unit.to_string());
-                (shown, format!("{} .. {}", min.map(g).unwrap_or_default(), max.map(g).unwrap_or_default()))
-            }
-            Type::Integer { .. } if v.enumeration.is_some() => (String::new(), String::new()),
-            Type::Integer { min, max } => (
-                String::new(),
-                format!(
-                    "{} .. {}",
-                    min.map(|m| m.to_string()).unwrap_or_default(),
-                    max.map(|m| m.to_string()).unwrap_or_default()
-                ),
-            ),
-            _ => (String::new(), String::new()),
-        };
-        let start = match v.start {
-            Some(Start::Real(x)) => g(x),
-            Some(Start::Integer(x)) => match v.enumeration.and_then(|e| e.item(x)) {
-                Some(i) => format!("{x} ({})", i.name),
-                None => x.to_string(),
-            },
-            Some(Start::Boolean(x)) => x.to_string(),
-            Some(Start::String(x)) => format!("\"{}\"", esc(x)),
-            None => String::new(),
-        };
-        let range = if range.trim() == ".." { String::new() } else { format!(" [{range}]") };
-        let ty = match v.enumeration {
-            Some(e) => format!("{} <a href=\"#{n}\">{n}</a>", esc(&type_name(v)), n = esc(e.name)),
-            None => esc(&type_name(v)),
-        };
-        let desc = match v.details {
-            Some(d) => format!("{}<br><small>{}</small>", esc(v.description), esc(d)),
-            None => esc(v.description),
-        };
-        let cells = [
-            format!("<code>{}</code>", esc(v.name)),
-            v.vr.to_string(),
-            ty,
-            causality(v.causality).to_string(),
-            variability(v.variability).to_string(),
-            esc(&unit),
-            esc(&format!("{start}{range}")),
-            desc,
-        ];
-        rows.push_str("<tr>");
-        for c in cells {
-            rows.push_str(&format!("<td>{c}</td>"));
-        }
-        rows.push_str("</tr>\n");
-    }
-    let mut types = String::new();
-    for e in enumerations(M::variables()) {
-        types.push_str(&format!(
-            "<h3 id=\"{n}\">{n}</h3>\n<p>{}</p>\n<table><tr><th>value</th><th>item</th>",
-            esc(e.description),
-            n = esc(e.name)
-        ));
-        types.push_str("<th>description</th></tr>\n");
-        for i in e.items {
-            types.push_str(&format!(
-                "<tr><td>{}</td><td><code>{}</code></td><td>{}</td></tr>\n",
-                i.value,
-                esc(i.name),
-                esc(i.description)
-            ));
-        }
-        types.push_str("</table>\n");
-    }
-    if !types.is_empty() {
-        types = format!("<h2>Enumerations</h2>\n{types}");
-    }
-    let mut terminals = String::new();
-    for t in M::terminals() {
-        let members = t.members.iter().map(|m| format!("<code>{}</code>", esc(m))).collect::<Vec<_>>().join(" ");
-        terminals.push_str(&format!(
-            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{members}</td></tr>\n",
-            esc(t.name),
-            esc(t.kind),
-            esc(t.description)
-        ));
-    }
-    if !terminals.is_empty() {
-        terminals = format!(
-            "<h2>Terminals</h2>\n<p>The groups a tool connects as one (FMI 3.0: terminalsAndIcons.xml): to the \
-             terminal of the same kind of another FMU, member by member.</p>\n<table><tr><th>terminal</th>\
-             <th>kind</th><th>description</th><th>members</th></tr>\n{terminals}</table>\n"
-        );
-    }
+    let rows: String = M::variables().iter().map(|v| variable_row(v, &type_name)).collect();
+    let types = enumerations_html(M::variables());
+    let terminals = terminals_html(M::terminals());
     format!(
         concat!(
             "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{id}</title>\n<style>",
@@ -710,6 +644,110 @@ pub fn documentation_html_for<M: Model>(
         rows = rows,
         types = types,
         terminals = terminals,
+    )
+}
+
+/// One variable's row of the documentation's table.
+fn variable_row(v: &Variable, type_name: &impl Fn(&Variable) -> String) -> String {
+    let (unit, range) = match v.ty {
+        Type::Real { unit, min, max } => {
+            let shown = v.display_unit.map(|d| format!("{unit} (shown in {d})")).unwrap_or(unit.to_string());
+            (shown, format!("{} .. {}", min.map(g).unwrap_or_default(), max.map(g).unwrap_or_default()))
+        }
+        Type::Integer { .. } if v.enumeration.is_some() => (String::new(), String::new()),
+        Type::Integer { min, max } => (
+            String::new(),
+            format!(
+                "{} .. {}",
+                min.map(|m| m.to_string()).unwrap_or_default(),
+                max.map(|m| m.to_string()).unwrap_or_default()
+            ),
+        ),
+        _ => (String::new(), String::new()),
+    };
+    let start = match v.start {
+        Some(Start::Real(x)) => g(x),
+        Some(Start::Integer(x)) => match v.enumeration.and_then(|e| e.item(x)) {
+            Some(i) => format!("{x} ({})", i.name),
+            None => x.to_string(),
+        },
+        Some(Start::Boolean(x)) => x.to_string(),
+        Some(Start::String(x)) => format!("\"{}\"", esc(x)),
+        None => String::new(),
+    };
+    let range = if range.trim() == ".." { String::new() } else { format!(" [{range}]") };
+    let ty = match v.enumeration {
+        Some(e) => format!("{} <a href=\"#{n}\">{n}</a>", esc(&type_name(v)), n = esc(e.name)),
+        None => esc(&type_name(v)),
+    };
+    let desc = match v.details {
+        Some(d) => format!("{}<br><small>{}</small>", esc(v.description), esc(d)),
+        None => esc(v.description),
+    };
+    let cells = [
+        format!("<code>{}</code>", esc(v.name)),
+        v.vr.to_string(),
+        ty,
+        causality(v.causality).to_string(),
+        variability(v.variability).to_string(),
+        esc(&unit),
+        esc(&format!("{start}{range}")),
+        desc,
+    ];
+    let mut row = String::from("<tr>");
+    for c in cells {
+        row.push_str(&format!("<td>{c}</td>"));
+    }
+    row.push_str("</tr>\n");
+    row
+}
+
+/// The documentation's section on the table's enumerations (empty without one).
+fn enumerations_html(vars: &[Variable]) -> String {
+    let mut types = String::new();
+    for e in enumerations(vars) {
+        types.push_str(&format!(
+            "<h3 id=\"{n}\">{n}</h3>\n<p>{}</p>\n<table><tr><th>value</th><th>item</th>",
+            esc(e.description),
+            n = esc(e.name)
+        ));
+        types.push_str("<th>description</th></tr>\n");
+        for i in e.items {
+            types.push_str(&format!(
+                "<tr><td>{}</td><td><code>{}</code></td><td>{}</td></tr>\n",
+                i.value,
+                esc(i.name),
+                esc(i.description)
+            ));
+        }
+        types.push_str("</table>\n");
+    }
+    if types.is_empty() {
+        types
+    } else {
+        format!("<h2>Enumerations</h2>\n{types}")
+    }
+}
+
+/// The documentation's section on the terminals (empty without one).
+fn terminals_html(list: &[Terminal]) -> String {
+    let mut terminals = String::new();
+    for t in list {
+        let members = t.members.iter().map(|m| format!("<code>{}</code>", esc(m))).collect::<Vec<_>>().join(" ");
+        terminals.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{members}</td></tr>\n",
+            esc(t.name),
+            esc(t.kind),
+            esc(t.description)
+        ));
+    }
+    if terminals.is_empty() {
+        return terminals;
+    }
+    format!(
+        "<h2>Terminals</h2>\n<p>The groups a tool connects as one (FMI 3.0: terminalsAndIcons.xml): to the \
+         terminal of the same kind of another FMU, member by member.</p>\n<table><tr><th>terminal</th>\
+         <th>kind</th><th>description</th><th>members</th></tr>\n{terminals}</table>\n"
     )
 }
 
