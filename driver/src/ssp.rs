@@ -150,37 +150,7 @@ fn ssd(conns: &[Conn], default: (&str, &[P]), stop: f64) -> String {
     start(&mut w, "ssd:System", &[("name", "quad"), ("description", &desc)]);
     start(&mut w, "ssd:Elements", &[]);
     for comp in ["quadftc", "quadplant"] {
-        let source = format!("resources/{comp}.fmu");
-        start(
-            &mut w,
-            "ssd:Component",
-            &[("name", comp), ("source", &source), ("type", "application/x-fmu-sharedlibrary")],
-        );
-        start(&mut w, "ssd:Connectors", &[]);
-        // Only connected variables are connectors: fmpy's SSP runner sets every input connector
-        // on every step (to 0 when unconnected).
-        for (from, var, to) in conns {
-            let kind = if *from == comp {
-                "output"
-            } else if *to == comp {
-                "input"
-            } else {
-                continue;
-            };
-            start(&mut w, "ssd:Connector", &[("name", var), ("kind", kind)]);
-            empty(&mut w, "ssc:Real", &[]);
-            end(&mut w, "ssd:Connector");
-        }
-        end(&mut w, "ssd:Connectors");
-        start(&mut w, "ssd:ParameterBindings", &[]);
-        start(&mut w, "ssd:ParameterBinding", &[]);
-        start(&mut w, "ssd:ParameterValues", &[]);
-        let own: Vec<P> = default.1.iter().filter(|(c, _, _)| *c == comp).cloned().collect();
-        ssv(default.0, &own, false, &mut w);
-        end(&mut w, "ssd:ParameterValues");
-        end(&mut w, "ssd:ParameterBinding");
-        end(&mut w, "ssd:ParameterBindings");
-        end(&mut w, "ssd:Component");
+        component(&mut w, comp, conns, default);
     }
     end(&mut w, "ssd:Elements");
     start(&mut w, "ssd:Connections", &[]);
@@ -192,26 +162,7 @@ fn ssd(conns: &[Conn], default: (&str, &[P]), stop: f64) -> String {
         );
     }
     end(&mut w, "ssd:Connections");
-    // OMSimulator reads the system type and its master algorithm from here; without it
-    // it stops with "[NewSystem] internal error".
-    start(&mut w, "ssd:Annotations", &[]);
-    start(&mut w, "ssc:Annotation", &[("type", "org.openmodelica")]);
-    start(&mut w, "oms:Annotations", &[]);
-    start(&mut w, "oms:SimulationInformation", &[]);
-    empty(
-        &mut w,
-        "oms:FixedStepMaster",
-        &[
-            ("description", "oms-ma"),
-            ("stepSize", STEP),
-            ("absoluteTolerance", "0.0001"),
-            ("relativeTolerance", "0.0001"),
-        ],
-    );
-    end(&mut w, "oms:SimulationInformation");
-    end(&mut w, "oms:Annotations");
-    end(&mut w, "ssc:Annotation");
-    end(&mut w, "ssd:Annotations");
+    oms_master(&mut w);
     end(&mut w, "ssd:System");
     start(&mut w, "ssd:DefaultExperiment", &[("startTime", "0"), ("stopTime", &format!("{stop:?}"))]);
     start(&mut w, "ssd:Annotations", &[]);
@@ -224,6 +175,61 @@ fn ssd(conns: &[Conn], default: (&str, &[P]), stop: f64) -> String {
     end(&mut w, "ssd:DefaultExperiment");
     end(&mut w, "ssd:SystemStructureDescription");
     finish(w)
+}
+
+/// One FMU of the system: its connected variables as connectors and its default parameters.
+fn component(w: &mut W, comp: &str, conns: &[Conn], default: (&str, &[P])) {
+    let source = format!("resources/{comp}.fmu");
+    start(w, "ssd:Component", &[("name", comp), ("source", &source), ("type", "application/x-fmu-sharedlibrary")]);
+    start(w, "ssd:Connectors", &[]);
+    // Only connected variables are connectors: fmpy's SSP runner sets every input connector
+    // on every step (to 0 when unconnected).
+    for (from, var, to) in conns {
+        let kind = if *from == comp {
+            "output"
+        } else if *to == comp {
+            "input"
+        } else {
+            continue;
+        };
+        start(w, "ssd:Connector", &[("name", var), ("kind", kind)]);
+        empty(w, "ssc:Real", &[]);
+        end(w, "ssd:Connector");
+    }
+    end(w, "ssd:Connectors");
+    start(w, "ssd:ParameterBindings", &[]);
+    start(w, "ssd:ParameterBinding", &[]);
+    start(w, "ssd:ParameterValues", &[]);
+    let own: Vec<P> = default.1.iter().filter(|(c, _, _)| *c == comp).cloned().collect();
+    ssv(default.0, &own, false, w);
+    end(w, "ssd:ParameterValues");
+    end(w, "ssd:ParameterBinding");
+    end(w, "ssd:ParameterBindings");
+    end(w, "ssd:Component");
+}
+
+/// The system's OMSimulator annotation: its fixed-step master.
+fn oms_master(w: &mut W) {
+    // OMSimulator reads the system type and its master algorithm from here; without it
+    // it stops with "[NewSystem] internal error".
+    start(w, "ssd:Annotations", &[]);
+    start(w, "ssc:Annotation", &[("type", "org.openmodelica")]);
+    start(w, "oms:Annotations", &[]);
+    start(w, "oms:SimulationInformation", &[]);
+    empty(
+        w,
+        "oms:FixedStepMaster",
+        &[
+            ("description", "oms-ma"),
+            ("stepSize", STEP),
+            ("absoluteTolerance", "0.0001"),
+            ("relativeTolerance", "0.0001"),
+        ],
+    );
+    end(w, "oms:SimulationInformation");
+    end(w, "oms:Annotations");
+    end(w, "ssc:Annotation");
+    end(w, "ssd:Annotations");
 }
 
 /// OspSystemStructure.xml for libcosim: the same system, sources beside the file.
