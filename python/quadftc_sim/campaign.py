@@ -808,32 +808,22 @@ def run_campaign(runs: int, seed: int, out: Path, scheduler: str | None = None, 
     wind classes (wind_campaign.draw_wind_cases: window and after for both, no raw steps).
     `overrides`: {"ctrl": {..}, "plant": {..}}, parameters set in every run (a testing aid: a
     mismatch that flags)."""
-    from dask.distributed import Client, LocalCluster, as_completed
-
     from . import wind_campaign
 
     out.mkdir(parents=True, exist_ok=True)
     results = out / "results.csv"
     d = controller_defaults(fmu_path("quadftc"))
     tell = d["motor_tau"] if tell_motor_tau == "auto" else tell_motor_tau == "yes"
+    raw_steps = raw_steps and not wind
     meta = {"runs": runs, "seed": seed, "tell_motor_tau": tell, "build": build_id()}
     if wind:
         meta |= {"kind": "healthy_wind" if healthy else "wind", "window": list(window), "after": after}
-        raw_steps = False
     else:
         meta |= {"kind": "healthy", "stop": stop} if healthy else {"window": list(window), "after": after}
     # (without raw steps a fault campaign's directory is the one a build before them wrote)
     meta |= ({"vehicle_mass": list(vehicle_mass)} if vehicle_mass else {}) | (
         {"raw_steps": True} if raw_steps and not healthy else {}) | ({"overrides": overrides} if overrides else {})
-    meta_path = out / "campaign.json"
-    if meta_path.exists() and results.exists():
-        old = json.loads(meta_path.read_text())
-        keys = ("kind", "seed", "window", "after", "stop", "tell_motor_tau", "build", "vehicle_mass", "raw_steps",
-                "overrides")
-        if {k: old.get(k) for k in keys} != {k: meta.get(k) for k in keys}:
-            raise SystemExit(f"{out} holds a campaign with other settings or of other FMUs ({old}, now {meta}); "
-                             "use another --out or remove it")
-    meta_path.write_text(json.dumps(meta))
+    _claim(out, meta, results.exists())
     if wind:
         cases = wind_campaign.draw_wind_cases(runs, seed, d["m"], d["g"], tell, healthy, window, after, vehicle_mass,
                                               d["vehicle"], d["vehicle"].get("K4", 0.01))
@@ -851,6 +841,36 @@ def run_campaign(runs: int, seed: int, out: Path, scheduler: str | None = None, 
         cases[i]["entry"]["plant"]["m"] = 0.0
     done = {int(r["id"]) for r in read_rows(results)}
     todo = [c for c in cases if c["id"] not in done]
+    if todo:
+        _fly(todo, results, fields, engine, seed, batch, scheduler, workers, progress)
+    rows = sorted(read_rows(results), key=lambda r: int(r["id"]))
+    with open(results, "w", newline="") as f:  # in case order, for comparison
+        w = csv.DictWriter(f, fieldnames=fields)
+        w.writeheader()
+        w.writerows(rows)
+    return _report(rows, cases, out, wind, healthy)
+
+
+def _claim(out: Path, meta: dict, resuming: bool):
+    """Writes the campaign's settings to out/campaign.json; a directory that holds results of
+    other settings or FMUs is refused (the same ones resume)."""
+    meta_path = out / "campaign.json"
+    if meta_path.exists() and resuming:
+        old = json.loads(meta_path.read_text())
+        keys = ("kind", "seed", "window", "after", "stop", "tell_motor_tau", "build", "vehicle_mass", "raw_steps",
+                "overrides")
+        if {k: old.get(k) for k in keys} != {k: meta.get(k) for k in keys}:
+            raise SystemExit(f"{out} holds a campaign with other settings or of other FMUs ({old}, now {meta}); "
+                             "use another --out or remove it")
+    meta_path.write_text(json.dumps(meta))
+
+
+def _fly(todo: list, results: Path, fields: list, engine: str, seed: int, batch: int | None, scheduler: str | None,
+         workers: int | None, progress: bool):
+    """Flies the cases `todo` as Dask tasks of `batch` cases, appending each task's rows to
+    `results` as it completes (a killed campaign resumes from there)."""
+    from dask.distributed import Client, LocalCluster, as_completed
+
     cluster = None
     if scheduler:
         client = Client(scheduler)
@@ -860,69 +880,68 @@ def run_campaign(runs: int, seed: int, out: Path, scheduler: str | None = None, 
                                host="127.0.0.1", dashboard_address=":0")
         client = Client(cluster)
     try:
-        if todo:
-            n_workers = max(1, len(client.scheduler_info()["workers"]))
-            size = batch or (1 if engine == "fmpy" else max(1, min(16, len(todo) // (4 * n_workers))))
-            payload = client.scatter(payload_files(engine), broadcast=True)
-            # The task by its module's name: run as `python -m quadftc_sim.campaign` this file is
-            # __main__, whose functions Dask pickles by value, each task with fresh globals, so
-            # every task started a driver of its own and left it waiting (625 per 10,000 runs).
-            from quadftc_sim.campaign import run_batch as task
-            futures = {}
-            for b in range(0, len(todo), size):
-                chunk = todo[b:b + size]
-                key = f"cases-{seed}-{engine}-{chunk[0]['id']}-{chunk[-1]['id']}"
-                futures[client.submit(task, chunk, payload, engine, key=key, pure=False)] = chunk
-            new_file = not results.exists()
-            with open(results, "a", newline="") as f:
-                w = csv.DictWriter(f, fieldnames=fields)
-                if new_file:
-                    w.writeheader()
-                bar = None
-                if progress:
-                    from tqdm import tqdm
-                    bar = tqdm(total=len(todo), desc="campaign", unit="run", file=sys.stderr, smoothing=0.05)
-                for fut in as_completed(futures):
-                    try:
-                        rows = fut.result()
-                    except Exception as err:  # the task could not run at all (its workers kept dying)
-                        rows = [row_of(c, error=f"{type(err).__name__}: {err}") for c in futures[fut]]
-                    w.writerows(rows)
-                    f.flush()
-                    if bar:
-                        bar.update(len(rows))
+        n_workers = max(1, len(client.scheduler_info()["workers"]))
+        size = batch or (1 if engine == "fmpy" else max(1, min(16, len(todo) // (4 * n_workers))))
+        payload = client.scatter(payload_files(engine), broadcast=True)
+        # The task by its module's name: run as `python -m quadftc_sim.campaign` this file is
+        # __main__, whose functions Dask pickles by value, each task with fresh globals, so
+        # every task started a driver of its own and left it waiting (625 per 10,000 runs).
+        from quadftc_sim.campaign import run_batch as task
+        futures = {}
+        for b in range(0, len(todo), size):
+            chunk = todo[b:b + size]
+            key = f"cases-{seed}-{engine}-{chunk[0]['id']}-{chunk[-1]['id']}"
+            futures[client.submit(task, chunk, payload, engine, key=key, pure=False)] = chunk
+        new_file = not results.exists()
+        with open(results, "a", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=fields)
+            if new_file:
+                w.writeheader()
+            bar = None
+            if progress:
+                from tqdm import tqdm
+                bar = tqdm(total=len(todo), desc="campaign", unit="run", file=sys.stderr, smoothing=0.05)
+            for fut in as_completed(futures):
+                try:
+                    rows = fut.result()
+                except Exception as err:  # the task could not run at all (its workers kept dying)
+                    rows = [row_of(c, error=f"{type(err).__name__}: {err}") for c in futures[fut]]
+                w.writerows(rows)
+                f.flush()
                 if bar:
-                    bar.close()
+                    bar.update(len(rows))
+            if bar:
+                bar.close()
     finally:
         client.close()
         if cluster:
             cluster.close()
-    rows = sorted(read_rows(results), key=lambda r: int(r["id"]))
-    with open(results, "w", newline="") as f:  # in case order, for comparison
-        w = csv.DictWriter(f, fieldnames=fields)
-        w.writeheader()
-        w.writerows(rows)
+
+
+def _report(rows: list, cases: list, out: Path, wind: bool, healthy: bool) -> dict:
+    """summary.json, summary.md, the figures and (healthy or wind) false_alarms.jsonl in out;
+    returns the summary."""
+    from . import wind_campaign
+
+    if wind or healthy:
+        flagged = {int(r["id"]) for r in rows if r["status"] == "ok" and r["false_alarm"] == "1"}
+        with open(out / "false_alarms.jsonl", "w") as f:  # each a case for `quadsim batch`
+            f.writelines(json.dumps(c["entry"]) + "\n" for c in cases if c["id"] in flagged)
     if wind:
         s = wind_campaign.summarise_wind(rows, healthy)
-        flagged = {int(r["id"]) for r in rows if r["status"] == "ok" and r["false_alarm"] == "1"}
-        with open(out / "false_alarms.jsonl", "w") as f:  # each a case for `quadsim batch`
-            f.writelines(json.dumps(c["entry"]) + "\n" for c in cases if c["id"] in flagged)
-        (out / "summary.json").write_text(json.dumps(s, indent=2))
-        (out / "summary.md").write_text(wind_campaign.wind_markdown(s))
-        wind_campaign.wind_figures(rows, out, healthy)
-        return s
-    if healthy:
+        markdown = wind_campaign.wind_markdown(s)
+    elif healthy:
         s = summarise_healthy(rows, cases)
-        flagged = {int(r["id"]) for r in rows if r["status"] == "ok" and r["false_alarm"] == "1"}
-        with open(out / "false_alarms.jsonl", "w") as f:  # each a case for `quadsim batch`
-            f.writelines(json.dumps(c["entry"]) + "\n" for c in cases if c["id"] in flagged)
-        (out / "summary.json").write_text(json.dumps(s, indent=2))
-        (out / "summary.md").write_text(healthy_markdown(s))
-        return s
-    s = summarise(rows)
+        markdown = healthy_markdown(s)
+    else:
+        s = summarise(rows)
+        markdown = summary_markdown(s)
     (out / "summary.json").write_text(json.dumps(s, indent=2))
-    (out / "summary.md").write_text(summary_markdown(s))
-    figures(rows, out)
+    (out / "summary.md").write_text(markdown)
+    if wind:
+        wind_campaign.wind_figures(rows, out, healthy)
+    elif not healthy:
+        figures(rows, out)
     return s
 
 
