@@ -182,6 +182,17 @@ fn ensure_venv() -> R<PathBuf> {
     Ok(py)
 }
 
+/// Runs `build` while [`ensure_venv`] makes the Python environment in a thread of its own (pip
+/// downloads and unpacks, with little CPU, beside the compiler); returns its python once both
+/// are done.
+fn beside_venv(build: impl FnOnce() -> R) -> R<PathBuf> {
+    let venv = std::thread::spawn(ensure_venv);
+    let built = build();
+    let py = venv.join().map_err(|_| "making the Python environment panicked")?;
+    built?;
+    py
+}
+
 fn add_file(zip: &mut zip::ZipWriter<fs::File>, name: &str, path: &Path) -> R {
     // Level 9 (of deflate's 9; 6 by default) takes another 0.5 % off the libraries.
     let opts = zip::write::SimpleFileOptions::default()
@@ -304,12 +315,11 @@ fn test(extra: &[String]) -> R {
     // The tests and the host tools first, in one build with the workspace's features (fmi-sys
     // needs libclang); the FMUs' packaging and the checks below then run those tools as built.
     ensure_system_deps()?;
-    // The Python environment (pip: downloads and unpacking, little CPU) is made beside the builds.
-    let venv = std::thread::spawn(ensure_venv);
-    run(cargo().args(["test", "--release", "--no-run", "--workspace", "--target-dir"]).arg(fmu_target()))?;
-    WORKSPACE_BUILT.store(true, Ordering::Relaxed);
-    fmu(&[])?;
-    let py = venv.join().map_err(|_| "making the Python environment panicked")??;
+    let py = beside_venv(|| {
+        run(cargo().args(["test", "--release", "--no-run", "--workspace", "--target-dir"]).arg(fmu_target()))?;
+        WORKSPACE_BUILT.store(true, Ordering::Relaxed);
+        fmu(&[])
+    })?;
     run(cargo().args(["test", "--release", "--workspace", "--target-dir"]).arg(fmu_target()).env(FMUS_READY, "1"))?;
     // The wine tests (after the unit tests, which check the packaged DLLs), then qemu's.
     win64::test()?;
@@ -321,8 +331,7 @@ fn test(extra: &[String]) -> R {
 }
 
 fn demo(args: &[String]) -> R {
-    fmu(&[])?;
-    let py = ensure_venv()?;
+    let py = beside_venv(|| fmu(&[]))?;
     let quadsim = host_tool("quadsim", "quadsim")?;
     let out = root().join("target/demo");
     fs::create_dir_all(&out).map_err(|e| e.to_string())?;
@@ -360,7 +369,7 @@ fn main() -> ExitCode {
         Some("wintest") => win64::test(), // win64 hook: the wine tests alone, after `cargo xtask fmu`
         Some("aarch64test") => linux::test_aarch64(), // the qemu test alone, after `cargo xtask fmu`
         Some("demo") => demo(&args[1..]),
-        Some("campaign") => fmu(&[]).and_then(|_| ensure_venv()).and_then(|py| {
+        Some("campaign") => beside_venv(|| fmu(&[])).and_then(|py| {
             run(Command::new(py).current_dir(root()).args(["-m", "quadftc_sim.campaign"]).args(&args[1..]))
         }),
         Some("bench") => fmu(&[])
