@@ -160,8 +160,9 @@ fn ensure_system_deps() -> R {
 fn ensure_venv() -> R<PathBuf> {
     let venv = root().join(".venv");
     let py = venv.join("bin/python");
-    let req = root().join("python/pyproject.toml");
-    let want = fs::read_to_string(&req).map_err(|e| format!("{}: {e}", req.display()))?;
+    let read = |p: &Path| fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()));
+    let constraints = root().join("python/constraints.txt");
+    let want = read(&root().join("python/pyproject.toml"))? + &read(&constraints)?;
     let stamp = venv.join(".requirements");
     if py.exists() && fs::read_to_string(&stamp).ok().as_deref() == Some(want.as_str()) {
         return Ok(py);
@@ -175,9 +176,22 @@ fn ensure_venv() -> R<PathBuf> {
             run(Command::new("python3").args(["-m", "venv"]).arg(&venv))?;
         }
     }
-    run(Command::new(&py)
-        .args(["-m", "pip", "install", "-q", "--disable-pip-version-check", "-e"])
-        .arg(root().join("python[dev,studies]")))?;
+    let pip = || {
+        let mut c = Command::new(&py);
+        c.args(["-m", "pip", "install", "-q", "--disable-pip-version-check", "-e"])
+            .arg(root().join("python[dev,studies]"));
+        c
+    };
+    // The tested versions (python/constraints.txt); where pip cannot install them (another
+    // Python or platform without their wheels), within python/pyproject.toml's ranges.
+    if run(pip().arg("-c").arg(&constraints)).is_err() {
+        eprintln!(
+            "xtask: warning: pip could not install the versions of {}; installing within \
+             python/pyproject.toml's ranges instead (the tests may then meet other releases)",
+            constraints.display()
+        );
+        run(&mut pip())?;
+    }
     fs::write(&stamp, want).map_err(|e| e.to_string())?;
     Ok(py)
 }
