@@ -15,9 +15,11 @@ import ctypes as C
 import json
 import math
 import random
+import shutil
 import struct
 import sys
 import tempfile
+import weakref
 import zipfile
 import zlib
 import xml.etree.ElementTree as ET
@@ -145,6 +147,8 @@ class Fmu:
     def __init__(self, name):
         self.name = name
         self.dir = Path(tempfile.mkdtemp(prefix=f"fuzz-{name}-"))
+        # Removed with the object or at exit (the loaded library stays mapped after its file goes).
+        weakref.finalize(self, shutil.rmtree, self.dir, True)
         with zipfile.ZipFile(FMU_DIR / f"{name}.fmu") as z:
             z.extractall(self.dir)
         md = ET.parse(self.dir / "modelDescription.xml").getroot()
