@@ -2,6 +2,7 @@
 //! rule on the torque estimate.
 
 use super::observe::Observed;
+use super::IndicatorRule;
 use crate::config::{Gains, PartialRule, PARTIAL_CONFIRM_STEPS};
 use crate::design::Design;
 use crate::io::Event;
@@ -16,6 +17,9 @@ pub const LOE_PLAUSIBLE: f64 = 2.5;
 /// After an implausible reading no rotor is flagged for this long [s]: the transient that
 /// gave it passes through the thresholds on its way up and down.
 pub const IMPLAUSIBLE_HOLD: f64 = 0.2;
+/// Near the ground (observe::GROUND_BAND) a rotor is flagged only once its reading has lasted
+/// this long [s]: a contact's transient is shorter, a loss lasts.
+pub const GROUND_CONFIRM: f64 = 0.05;
 
 /// The rotor flagged at this tick, if any (`fresh`: a new measurement, `t` the time since the
 /// start), and the first implausible reading of the run (Event::Inconsistent).
@@ -74,9 +78,13 @@ fn flag(cfg: &crate::Config, d: &Design, s: &mut State, g: &Gains, obs: &Observe
     // step: in the physical FTC a flag needs the same rotor's torque estimate above the
     // partial-loss level.
     let allow: [bool; 4] = if obs.long_steps || partial_on { obs.loe.map(|l| l > pr.level).into() } else { [true; 4] };
-    let mut flagged = s.indicators.update(&g.rule, &obs.f_o, &obs.f_prod, &at_max, fresh, &allow);
+    // Near the ground a contact's reaction reads as a loss for a few ticks (GROUND_BAND): a
+    // flag there needs the reading to last GROUND_CONFIRM.
+    let ground_ticks = if obs.near_ground { (GROUND_CONFIRM / cfg.ts).ceil() as u32 } else { 0 };
+    let rule = IndicatorRule { n_trigger: g.rule.n_trigger.max(ground_ticks), ..g.rule };
+    let mut flagged = s.indicators.update(&rule, &obs.f_o, &obs.f_prod, &at_max, fresh, &allow);
     if partial_on && flagged.is_none() && s.indicators.failed.is_none() {
-        if let Some(j) = partial_rule(s, pr, obs, fresh) {
+        if let Some(j) = partial_rule(s, pr, obs, fresh, ground_ticks) {
             s.indicators.force_flag(j);
             flagged = Some(j);
         }
@@ -86,7 +94,7 @@ fn flag(cfg: &crate::Config, d: &Design, s: &mut State, g: &Gains, obs: &Observe
 
 /// Partial losses: the rotor whose torque estimate has been above its level for n_ticks (the
 /// largest estimate of those).
-fn partial_rule(s: &mut State, pr: &PartialRule, obs: &Observed, fresh: bool) -> Option<usize> {
+fn partial_rule(s: &mut State, pr: &PartialRule, obs: &Observed, fresh: bool, ground_ticks: u32) -> Option<usize> {
     let (loe, long_steps) = (&obs.loe, obs.long_steps);
     let mut best: Option<usize> = None;
     // At long steps the estimate changes only with a fresh measurement, one residual per
@@ -94,6 +102,7 @@ fn partial_rule(s: &mut State, pr: &PartialRule, obs: &Observed, fresh: bool) ->
     // (a failure persists; one step's residual of a manoeuvre does not).
     let need =
         if long_steps { pr.n_ticks.div_ceil(s.last_step_ticks.max(1)).max(PARTIAL_CONFIRM_STEPS) } else { pr.n_ticks };
+    let need = need.max(ground_ticks.div_ceil(if long_steps { s.last_step_ticks.max(1) } else { 1 }));
     for i in 0..4 {
         if !long_steps || fresh {
             s.partial_count[i] = if loe[i] > pr.level { s.partial_count[i].saturating_add(1) } else { 0 };
@@ -115,7 +124,16 @@ mod tests {
 
     fn observed(loe: Vector4<f64>, f_prod: Vector4<f64>) -> Observed {
         let correction = Correction { vf: Vector4::zeros(), corr: V8::zeros() };
-        Observed { f_prod, omega: 0.0, xi: Vector3::zeros(), correction, f_o: Vector4::zeros(), loe, long_steps: false }
+        Observed {
+            f_prod,
+            omega: 0.0,
+            xi: Vector3::zeros(),
+            correction,
+            f_o: Vector4::zeros(),
+            loe,
+            long_steps: false,
+            near_ground: false,
+        }
     }
 
     #[test]
@@ -135,6 +153,35 @@ mod tests {
         }
         assert_eq!(diagnose(&cfg, d, &mut s, &g, &obs, true, 0.0).0, Some(1));
         assert_eq!((s.indicators.failed, s.indicators.flag), (Some(1), [false, true, false, false]));
+    }
+
+    #[test]
+    fn near_the_ground_a_reading_flags_only_once_it_lasts_ground_confirm() {
+        let cfg = testing::config();
+        let (g, d) = (testing::gains(&cfg), testing::design());
+        let n = (GROUND_CONFIRM / cfg.ts).ceil() as usize;
+        assert!(n > g.rule.n_trigger as usize && n > g.partial.n_ticks as usize);
+        let mut s = State::new(&cfg, &g, &testing::hover());
+        let mut lost = observed(Vector4::new(0.0, 0.0, 0.9, 0.0), s.f_prod);
+        lost.f_o[2] = 0.9 * s.f_prod[2];
+        // in the air the same reading flags within n_trigger ticks
+        let mut air = State::new(&cfg, &g, &testing::hover());
+        assert_eq!((0..n).find_map(|_| diagnose(&cfg, d, &mut air, &g, &lost, true, 0.0).0), Some(2));
+        // at the ground a contact's transient, n - 1 ticks long, flags nothing
+        let (mut ground, calm) = (lost, observed(Vector4::zeros(), s.f_prod));
+        ground.near_ground = true;
+        let calm_ground = Observed { near_ground: true, ..calm };
+        for _ in 0..3 {
+            for k in 1..n {
+                assert_eq!(diagnose(&cfg, d, &mut s, &g, &ground, true, 0.0).0, None, "tick {k}");
+            }
+            assert_eq!(diagnose(&cfg, d, &mut s, &g, &calm_ground, true, 0.0).0, None);
+        }
+        // a loss lasts: its n-th tick flags it
+        for _ in 1..n {
+            assert_eq!(diagnose(&cfg, d, &mut s, &g, &ground, true, 0.0).0, None);
+        }
+        assert_eq!(diagnose(&cfg, d, &mut s, &g, &ground, true, 0.0).0, Some(2));
     }
 
     #[test]

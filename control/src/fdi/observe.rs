@@ -15,6 +15,13 @@ use crate::design::Design;
 use crate::io::{Inputs, Sample};
 use crate::state::State;
 
+/// Below this measured altitude [m] the vehicle may touch the ground (at z = 0, as the position
+/// loop takes it): the observer models free flight, and a contact's reaction zeroes the body
+/// rates its model says the rotors' torques give. In a gusty take-off that read as a total
+/// loss on the ground (healthy campaign with wind, seed 8081: 5 of 136 flights in severe
+/// turbulence, flagged at 0.07 to 0.44 s, below 0.04 m); diagnose::GROUND_CONFIRM.
+pub const GROUND_BAND: f64 = 0.1;
+
 /// What the start of a tick estimated.
 #[derive(Clone, Copy, Debug)]
 pub struct Observed {
@@ -32,6 +39,8 @@ pub struct Observed {
     pub loe: Vector4<f64>,
     /// communication steps of 3 Ts and more: the step residual leads the diagnosis
     pub long_steps: bool,
+    /// the measured altitude below GROUND_BAND: the estimates may read a ground contact
+    pub near_ground: bool,
 }
 
 /// The observer's measurement y = [phi theta psi z phi' theta' psi' z'] (C = I8).
@@ -83,7 +92,8 @@ pub fn correct(cfg: &Config, d: &Design, s: &mut State, g: &Gains, inp: &Inputs,
     let f_o = lost_thrust(&d.alloc.e_inv, &body(&observer_input(d, &f_prod), &s.observer.f_hat));
     let long_steps = s.last_step_ticks >= 3;
     let loe = torque_estimate(cfg, d, s, g, &f_prod, long_steps, body);
-    Observed { f_prod, omega, xi, correction, f_o, loe, long_steps }
+    let near_ground = inp.pos[2] < GROUND_BAND;
+    Observed { f_prod, omega, xi, correction, f_o, loe, long_steps, near_ground }
 }
 
 /// The observer's input (U_phi, U_theta, U_psi, U_T) of the thrusts `f`.
