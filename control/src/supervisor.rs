@@ -257,6 +257,7 @@ mod tests {
                 loe,
                 long_steps: false,
                 near_ground: false,
+                resting: false,
             }
         }
 

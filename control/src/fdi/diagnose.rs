@@ -32,10 +32,13 @@ pub fn diagnose(
     fresh: bool,
     t: f64,
 ) -> (Option<usize>, Event) {
-    let event = if fresh && s.indicators.failed.is_none() { implausible(s, g, obs, t) } else { Event::None };
+    // Resting on the ground the readings are the ground's reaction (observe::REST_RATE): neither
+    // a loss nor a wiring error.
+    let judged = fresh && s.indicators.failed.is_none() && !obs.resting;
+    let event = if judged { implausible(s, g, obs, t) } else { Event::None };
     // Inputs in the wrong units or frame (plausibility) make every reading meaningless: no flag.
     let miswired = s.plausibility.raised & (crate::plausibility::DEGREES | crate::plausibility::Z_DOWN) != 0;
-    let held = miswired || s.implausible_at.is_some_and(|t0| t - t0 < IMPLAUSIBLE_HOLD);
+    let held = miswired || obs.resting || s.implausible_at.is_some_and(|t0| t - t0 < IMPLAUSIBLE_HOLD);
     (if held { hold(s, g, obs, fresh) } else { flag(cfg, d, s, g, obs, fresh) }, event)
 }
 
@@ -133,6 +136,7 @@ mod tests {
             loe,
             long_steps: false,
             near_ground: false,
+            resting: false,
         }
     }
 
@@ -182,6 +186,26 @@ mod tests {
             assert_eq!(diagnose(&cfg, d, &mut s, &g, &ground, true, 0.0).0, None);
         }
         assert_eq!(diagnose(&cfg, d, &mut s, &g, &ground, true, 0.0).0, Some(2));
+    }
+
+    #[test]
+    fn resting_on_the_ground_no_reading_flags_or_is_reported_however_long_it_lasts() {
+        let cfg = testing::config();
+        let (g, d) = (testing::gains(&cfg), testing::design());
+        let mut s = State::new(&cfg, &g, &testing::hover());
+        // a contact's reading, past d_T and past the plausibility bound, for a second
+        let mut contact = observed(Vector4::new(0.0, 0.0, 0.9, 0.0), s.f_prod);
+        contact.f_o[2] = 2.5 * s.f_prod[2];
+        let resting = Observed { near_ground: true, resting: true, ..contact };
+        for k in 0..1000 {
+            assert_eq!(diagnose(&cfg, d, &mut s, &g, &resting, true, k as f64 * 1e-3), (None, Event::None), "tick {k}");
+        }
+        assert_eq!((s.implausible_at, s.indicators.count), (None, [0; 4]));
+        // free of the ground the same (plausible) loss flags as in the air
+        let mut lost = resting;
+        lost.f_o[2] = 0.9 * s.f_prod[2];
+        let free = Observed { near_ground: false, resting: false, ..lost };
+        assert_eq!(diagnose(&cfg, d, &mut s, &g, &free, true, 1.0).0, Some(2));
     }
 
     #[test]

@@ -21,6 +21,11 @@ use crate::state::State;
 /// loss on the ground (healthy campaign with wind, seed 8081: 5 of 136 flights in severe
 /// turbulence, flagged at 0.07 to 0.44 s, below 0.04 m); diagnose::GROUND_CONFIRM.
 pub const GROUND_BAND: f64 = 0.1;
+/// Within GROUND_BAND and every body rate below this [rad/s], the vehicle rests on the ground:
+/// a contact stops its rotation (the plant's zeroes the rates), so the estimates read the
+/// ground's reaction, for as long as it rests (a landing in light wind bounced and flagged in
+/// 37 of 40 flights). A vehicle free near the ground turns faster as soon as a rotor is lost.
+pub const REST_RATE: f64 = 0.05;
 
 /// What the start of a tick estimated.
 #[derive(Clone, Copy, Debug)]
@@ -41,6 +46,8 @@ pub struct Observed {
     pub long_steps: bool,
     /// the measured altitude below GROUND_BAND: the estimates may read a ground contact
     pub near_ground: bool,
+    /// near the ground and not turning (REST_RATE): the estimates read the ground's reaction
+    pub resting: bool,
 }
 
 /// The observer's measurement y = [phi theta psi z phi' theta' psi' z'] (C = I8).
@@ -93,7 +100,8 @@ pub fn correct(cfg: &Config, d: &Design, s: &mut State, g: &Gains, inp: &Inputs,
     let long_steps = s.last_step_ticks >= 3;
     let loe = torque_estimate(cfg, d, s, g, &f_prod, long_steps, body);
     let near_ground = inp.pos[2] < GROUND_BAND;
-    Observed { f_prod, omega, xi, correction, f_o, loe, long_steps, near_ground }
+    let resting = near_ground && inp.body_rates.amax() < REST_RATE;
+    Observed { f_prod, omega, xi, correction, f_o, loe, long_steps, near_ground, resting }
 }
 
 /// The observer's input (U_phi, U_theta, U_psi, U_T) of the thrusts `f`.
