@@ -241,24 +241,11 @@ mod tests {
 
     mod stage {
         use super::super::*;
-        use crate::fdi::{Correction, V8};
         use crate::testing;
-        use nalgebra::{Vector3, Vector4};
+        use nalgebra::Vector4;
 
         fn observed(loe: Vector4<f64>) -> Observed {
-            let correction = Correction { vf: Vector4::zeros(), corr: V8::zeros() };
-            let (f, z) = (Vector4::repeat(1.6), Vector3::zeros());
-            Observed {
-                f_prod: f,
-                omega: 0.0,
-                xi: z,
-                correction,
-                f_o: Vector4::zeros(),
-                loe,
-                long_steps: false,
-                near_ground: false,
-                resting: false,
-            }
+            testing::observed(loe, Vector4::repeat(1.6))
         }
 
         #[test]

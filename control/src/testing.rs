@@ -3,13 +3,14 @@
 
 use std::sync::OnceLock;
 
-use nalgebra::Vector3;
+use nalgebra::{Vector3, Vector4};
 
 use crate::config::{Config, Gains, PartialRule};
 use crate::control::spin::SpinWeights;
 use crate::control::{AsmcGains, PositionGains};
 use crate::design::Design;
-use crate::fdi::IndicatorRule;
+use crate::fdi::observe::Observed;
+use crate::fdi::{Correction, IndicatorRule, V8};
 use crate::io::Inputs;
 use crate::supervisor::FtcMode;
 
@@ -100,6 +101,23 @@ pub fn gains(cfg: &Config) -> Gains {
 /// At rest at 1 m, the reference there.
 pub fn hover() -> Inputs {
     Inputs { pos: Vector3::new(0.0, 0.0, 1.0), r: Vector3::new(0.0, 0.0, 1.0), ..Default::default() }
+}
+
+/// An observe stage's output in free flight with no fault estimate: torque estimates `loe`,
+/// modelled thrust `f_prod`.
+pub fn observed(loe: Vector4<f64>, f_prod: Vector4<f64>) -> Observed {
+    let correction = Correction { vf: Vector4::zeros(), corr: V8::zeros() };
+    Observed {
+        f_prod,
+        omega: 0.0,
+        xi: Vector3::zeros(),
+        correction,
+        f_o: Vector4::zeros(),
+        loe,
+        long_steps: false,
+        near_ground: false,
+        resting: false,
+    }
 }
 
 /// The design of `config()`, built once for all the tests (its LQR tables take a while

@@ -120,24 +120,12 @@ fn partial_rule(s: &mut State, pr: &PartialRule, obs: &Observed, fresh: bool, gr
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fdi::{Correction, V8};
     use crate::testing;
     use crate::Config;
-    use nalgebra::{Vector3, Vector4};
+    use nalgebra::Vector4;
 
     fn observed(loe: Vector4<f64>, f_prod: Vector4<f64>) -> Observed {
-        let correction = Correction { vf: Vector4::zeros(), corr: V8::zeros() };
-        Observed {
-            f_prod,
-            omega: 0.0,
-            xi: Vector3::zeros(),
-            correction,
-            f_o: Vector4::zeros(),
-            loe,
-            long_steps: false,
-            near_ground: false,
-            resting: false,
-        }
+        testing::observed(loe, f_prod)
     }
 
     #[test]
