@@ -63,7 +63,8 @@ pub struct Metrics {
     pub impact_speed: f64,
     pub min_cmd: f64,
     pub max_cmd: f64,
-    /// stable | unstable | lost | runs away; with land_after_fault: landed | crashed | airborne
+    /// stable | unstable | lost | runs away; with land_after_fault, or a reference that ends at
+    /// the ground (a landing asked for): landed | crashed | airborne
     pub outcome: String,
 }
 
@@ -84,6 +85,9 @@ struct Run<'a> {
     tf: f64,
     t_settle: f64,
     stop: f64,
+    /// from this time to the end the reference's altitude is at or below the ground: a landing
+    /// asked for (infinite without one)
+    t_land: f64,
 }
 
 impl<'a> Run<'a> {
@@ -91,6 +95,9 @@ impl<'a> Run<'a> {
         let t = tr.time.as_slice();
         let tf = spec.fault_time().unwrap_or(f64::INFINITY);
         let settle = spec.windows.settle;
+        let refs: Vec<[f64; 9]> = t.iter().map(|&ti| spec.reference_at(ti)).collect();
+        let grounded = refs.iter().rev().take_while(|r| r[2] <= 0.0).count();
+        let t_land = if grounded > 0 { t[t.len() - grounded] } else { f64::INFINITY };
         Run {
             t,
             z: tr.col("z"),
@@ -102,10 +109,11 @@ impl<'a> Run<'a> {
             active: tr.col("ftc_active"),
             cmds: ["F_cmd_1", "F_cmd_2", "F_cmd_3", "F_cmd_4"].map(|c| tr.col(c)),
             levels: ["fault_level_1", "fault_level_2", "fault_level_3", "fault_level_4"].map(|c| tr.col(c)),
-            refs: t.iter().map(|&ti| spec.reference_at(ti)).collect(),
+            refs,
             tf,
             t_settle: if tf.is_finite() { tf + settle } else { settle },
             stop: *t.last().unwrap_or(&0.0),
+            t_land,
         }
     }
 
@@ -203,7 +211,10 @@ impl Metrics {
             sums.rms += e * e;
             sums.n_rms += 1;
             self.horiz_max_after_fault = self.horiz_max_after_fault.max(e);
-            if r.alt_err(k).abs() > w.lost_band {
+            // A landing asked for is flown down at the shaper's sink rate, not at once: from
+            // then on its altitude error is the descent still to come, and a landing is judged
+            // by its touchdown (crashed) and where it ends (outcome).
+            if t < r.t_land && r.alt_err(k).abs() > w.lost_band {
                 self.lost = true;
             }
         }
@@ -239,14 +250,17 @@ impl Metrics {
         let last = t.len() - 1;
         self.impact_speed = tr.col("impact_speed")[last];
         self.final_tilt_deg = r.tilt(last);
-        self.outcome = self.outcome_of(spec, tr.col("on_ground")[last] != 0.0).into();
+        // At the ground: resting on it, or within the stable band of it (a vehicle whose rotors
+        // still turn after a landing asked for touches it and lifts by millimetres).
+        let grounded = tr.col("on_ground")[last] != 0.0 || r.z[last] < w.stable_band;
+        self.outcome = self.outcome_of(spec, r.t_land.is_finite(), grounded).into();
     }
 
-    fn outcome_of(&self, spec: &Spec, on_ground: bool) -> &'static str {
-        if spec.ctrl_flag("land_after_fault") {
+    fn outcome_of(&self, spec: &Spec, landing: bool, grounded: bool) -> &'static str {
+        if spec.ctrl_flag("land_after_fault") || landing {
             if self.crashed {
                 "crashed"
-            } else if on_ground {
+            } else if grounded {
                 "landed"
             } else {
                 "airborne"
