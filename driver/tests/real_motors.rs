@@ -286,7 +286,7 @@ fn a_near_total_loss_read_as_total_is_flown_with_what_the_rotor_still_gives() {
         in_limits(&e, &m);
     }
     // At 1 ms steps, a 0.95 loss: unprobed, the pair alone (with the plan's tilted spin, which
-    // lifts it from 0.48 m: docs/ftc_real_motors.md, section 15) sinks 0.33 m, probed 0.12 m.
+    // lifts it from 0.48 m: docs/ftc_real_motors.md, section 10) sinks 0.33 m, probed 0.12 m.
     let (_, m) = run(&near_total(2, 0.95, 0.001, 0.15));
     let (_, off) = run(&near_total(2, 0.95, 0.001, 0.0));
     assert!(m.max_alt_drop < 0.2 && off.max_alt_drop > 0.3, "{} m against {} m", m.max_alt_drop, off.max_alt_drop);
@@ -539,7 +539,7 @@ fn at_the_lowest_margins_the_plan_enters_the_tilted_spin() {
     // A total loss in hover at a thrust margin of 1.014 (the plant 8.8 % heavier than the
     // controller's model), a 13 ms lag told, 20 ms steps: the untilted spin sinks on with the
     // pair at F_max; the plan brings the opposite rotor in (the tilted spin, which lifts with
-    // every rotor) where it predicts 2 cm less altitude error (docs/ftc_real_motors.md, section 15).
+    // every rotor) where it predicts 2 cm less altitude error (docs/ftc_real_motors.md, section 10).
     let m = 0.7072;
     let fly = |rotor: usize, tilt: f64| {
         let e = hover_loss(

@@ -45,7 +45,7 @@ pub const HORIZON_MAX: f64 = 2.0;
 pub const TILT_SHARE: f64 = 0.15;
 /// How much less altitude error [m] the tilted spin's candidate must promise to be entered: the
 /// entry is latched and its prediction is a model's, so a tie or a few millimetres keep the
-/// untilted law (docs/ftc_real_motors.md, section 15).
+/// untilted law (docs/ftc_real_motors.md, section 10).
 pub const TILT_GAIN: f64 = 0.02;
 
 /// What the prediction needs of the controller at this point.
