@@ -709,7 +709,7 @@ NAN_BYTES = [struct.pack("<d", x) for x in (math.nan, -1e300, 1e300)]
 
 
 def split_blob(blob):
-    """(header up to the GUID, payload), per the layout in fmi2/src/snapshot.rs."""
+    """(header up to the GUID, payload), per the layout in fmi-core/src/snapshot.rs."""
     assert blob[:8] == b"FMI2CSST", blob[:8]
     glen = struct.unpack_from("<H", blob, 10)[0]
     head = blob[: 12 + glen]
