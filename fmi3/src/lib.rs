@@ -304,26 +304,26 @@ macro_rules! export_fmu3 {
                 "providesEvaluateDiscreteStates = false",
                 ()
             );
-    $crate::__fmi3_unsupported!($m, fmi3GetClock, GetClock, NO_CLOCKS,
+            $crate::__fmi3_unsupported!($m, fmi3GetClock, GetClock, NO_CLOCKS,
                 (vr: *const fmi3ValueReference, n: usize, v: *mut fmi3Clock));
-    $crate::__fmi3_unsupported!($m, fmi3SetClock, SetClock, NO_CLOCKS,
+            $crate::__fmi3_unsupported!($m, fmi3SetClock, SetClock, NO_CLOCKS,
                 (vr: *const fmi3ValueReference, n: usize, v: *const fmi3Clock));
-    $crate::__fmi3_unsupported!($m, fmi3GetIntervalDecimal, ClockProperties, NO_CLOCKS,
+            $crate::__fmi3_unsupported!($m, fmi3GetIntervalDecimal, ClockProperties, NO_CLOCKS,
                 (vr: *const fmi3ValueReference, n: usize, v: *mut fmi3Float64, q: *mut fmi3IntervalQualifier));
-    $crate::__fmi3_unsupported!($m, fmi3GetIntervalFraction, ClockProperties, NO_CLOCKS,
+            $crate::__fmi3_unsupported!($m, fmi3GetIntervalFraction, ClockProperties, NO_CLOCKS,
                 (vr: *const fmi3ValueReference, n: usize, a: *mut fmi3UInt64, b: *mut fmi3UInt64,
                  q: *mut fmi3IntervalQualifier));
-    $crate::__fmi3_unsupported!($m, fmi3GetShiftDecimal, ClockProperties, NO_CLOCKS,
+            $crate::__fmi3_unsupported!($m, fmi3GetShiftDecimal, ClockProperties, NO_CLOCKS,
                 (vr: *const fmi3ValueReference, n: usize, v: *mut fmi3Float64));
-    $crate::__fmi3_unsupported!($m, fmi3GetShiftFraction, ClockProperties, NO_CLOCKS,
+            $crate::__fmi3_unsupported!($m, fmi3GetShiftFraction, ClockProperties, NO_CLOCKS,
                 (vr: *const fmi3ValueReference, n: usize, a: *mut fmi3UInt64, b: *mut fmi3UInt64));
-    $crate::__fmi3_unsupported!($m, fmi3SetIntervalDecimal, ClockProperties, NO_CLOCKS,
+            $crate::__fmi3_unsupported!($m, fmi3SetIntervalDecimal, ClockProperties, NO_CLOCKS,
                 (vr: *const fmi3ValueReference, n: usize, v: *const fmi3Float64));
-    $crate::__fmi3_unsupported!($m, fmi3SetIntervalFraction, ClockProperties, NO_CLOCKS,
-                        (vr: *const fmi3ValueReference, n: usize, a: *const fmi3UInt64, b: *const fmi3UInt64));
-    $crate::__fmi3_unsupported!($m, fmi3SetShiftDecimal, ClockProperties, NO_CLOCKS,
-                        (vr: *const fmi3ValueReference, n: usize, v: *const fmi3Float64));
-    $crate::__fmi3_unsupported!($m, fmi3SetShiftFraction, ClockProperties, NO_CLOCKS,
+            $crate::__fmi3_unsupported!($m, fmi3SetIntervalFraction, ClockProperties, NO_CLOCKS,
+                (vr: *const fmi3ValueReference, n: usize, a: *const fmi3UInt64, b: *const fmi3UInt64));
+            $crate::__fmi3_unsupported!($m, fmi3SetShiftDecimal, ClockProperties, NO_CLOCKS,
+                (vr: *const fmi3ValueReference, n: usize, v: *const fmi3Float64));
+            $crate::__fmi3_unsupported!($m, fmi3SetShiftFraction, ClockProperties, NO_CLOCKS,
                 (vr: *const fmi3ValueReference, n: usize, a: *const fmi3UInt64, b: *const fmi3UInt64));
             $crate::__fmi3_unsupported!(
                 $m,
@@ -339,12 +339,12 @@ macro_rules! export_fmu3 {
                 "the FMU has no structural parameters",
                 ()
             );
-    $crate::__fmi3_unsupported!($m, fmi3GetNumberOfVariableDependencies, GetVariableDependencies,
+            $crate::__fmi3_unsupported!($m, fmi3GetNumberOfVariableDependencies, GetVariableDependencies,
                 "providesPerElementDependencies = false (the dependencies are in modelDescription.xml)",
                 (vr: fmi3ValueReference, n: *mut usize));
-    $crate::__fmi3_unsupported!($m, fmi3GetVariableDependencies, GetVariableDependencies,
-                        "providesPerElementDependencies = false (the dependencies are in modelDescription.xml)",
-                        (vr: fmi3ValueReference, a: *mut usize, b: *mut fmi3ValueReference, d: *mut usize,
+            $crate::__fmi3_unsupported!($m, fmi3GetVariableDependencies, GetVariableDependencies,
+                "providesPerElementDependencies = false (the dependencies are in modelDescription.xml)",
+                (vr: fmi3ValueReference, a: *mut usize, b: *mut fmi3ValueReference, d: *mut usize,
                  e: *mut fmi3DependencyKind, n: usize));
             // Partial derivatives (the model's, or an error: providesDirectionalDerivatives).
             $crate::__core::entry_points! {
@@ -373,7 +373,7 @@ macro_rules! export_fmu3 {
                 ) -> fmi3Status
                     = i::partial_derivatives::<$m>(c, true, u, nu, k, nk, s, ns, v, nv);
             }
-    $crate::__fmi3_unsupported!($m, fmi3GetOutputDerivatives, GetOutputDerivatives,
+            $crate::__fmi3_unsupported!($m, fmi3GetOutputDerivatives, GetOutputDerivatives,
                 "maxOutputDerivativeOrder = 0",
                 (vr: *const fmi3ValueReference, n: usize, o: *const fmi3Int32, v: *mut fmi3Float64, nv: usize));
             // Model Exchange (a Co-Simulation instance, or a model without it, refuses them).
@@ -403,8 +403,8 @@ macro_rules! export_fmu3 {
             }
             // Scheduled Execution.
             const CS_ONLY: &str = "the FMU has no Scheduled Execution interface";
-    $crate::__fmi3_unsupported!($m, fmi3ActivateModelPartition, OtherInterface, CS_ONLY,
-                        (clock: fmi3ValueReference, t: fmi3Float64));
+            $crate::__fmi3_unsupported!($m, fmi3ActivateModelPartition, OtherInterface, CS_ONLY,
+                (clock: fmi3ValueReference, t: fmi3Float64));
 
             // The signatures of the official headers: a mismatch is a compile error.
             const _: fmi3GetVersionTYPE = Some(fmi3GetVersion);
