@@ -29,6 +29,8 @@ ROOT = Path(__file__).resolve().parent.parent
 FMU_DIR = ROOT / "target" / "fmu"
 
 OK, WARNING, DISCARD, ERROR, FATAL = 0, 1, 2, 3, 4
+# A call succeeded: OK, or Warning when it logged a warning (FMI 2.0, section 2.1.3).
+SUCCESS = (OK, WARNING)
 MAX_TIME = 1e12
 MAX_STEP_SIZE = 1e6
 TC_REL_TOL = 1e-3
@@ -246,7 +248,7 @@ class Fuzzer:
         status = self.fmu.f(fn)(self.c, *args)
         self.check(what, status, expected)
         # Track what the FMU did, so one mismatch does not cascade.
-        self.result(status, ok_state if status == OK else None)
+        self.result(status, ok_state if status in SUCCESS else None)
         return status
 
     def new_instance(self):
@@ -436,9 +438,10 @@ class Fuzzer:
         t1 = tc + h
         if valid and t.stop is not None and t1 > t.stop + 1e-9 * max(1.0, abs(t.stop)):
             valid = False
+        # (a step that logged a warning returns fmi2Warning: quadftc's first, with no input set)
         st = self.call("fmi2DoStep", f"DoStep({tc}, {h}) at t = {t.time}",
-                       OK if valid and t.state == "stepComplete" else ERROR, tc, h, 1)
-        if st == OK:
+                       SUCCESS if valid and t.state == "stepComplete" else ERROR, tc, h, 1)
+        if st in SUCCESS:
             t.time = t1
 
     def op_get_state(self):
@@ -635,7 +638,7 @@ class Fuzzer:
                         vals += [x if not (isinstance(x, float) and math.isnan(x)) else "nan" for x in buf]
                 results.append((sts, vals))
             self.calls += 1
-            if results[0] != results[1] or any(s != OK for s in results[0][0]):
+            if results[0] != results[1] or any(s not in SUCCESS for s in results[0][0]):
                 self.failures.append({"seed": self.seed, "call": "reset vs fresh instance",
                                       "got": str(results[0])[:400], "expected": str(results[1])[:400]})
             self.t.state, self.t.time = "stepComplete", 3e-3
@@ -762,7 +765,7 @@ def good_state(fmu):
         assert st == OK, fmu.log_tail()
     t = 0.0
     for _ in range(50):
-        assert f("fmi2DoStep")(c, t, 1e-3, 1) == OK, fmu.log_tail()
+        assert f("fmi2DoStep")(c, t, 1e-3, 1) in SUCCESS, fmu.log_tail()
         t += 1e-3
     s = P()
     assert f("fmi2GetFMUstate")(c, C.byref(s)) == OK
@@ -798,12 +801,12 @@ def try_forged(fmu, c, good, blob, what, report, must_refuse=False):
                 tc = t.value
                 for _ in range(5):
                     st = f("fmi2DoStep")(c, tc, 1e-3, 1)
-                    if st != OK:
+                    if st not in SUCCESS:
                         break
                     tc += 1e-3
-                if st not in (OK, ERROR):
+                if st not in (*SUCCESS, ERROR):
                     report["failures"].append(f"{what}: DoStep returned {st}")
-                if st == OK:
+                if st in SUCCESS:
                     report["stepped"] += 1
                     reals = [v.vr for v in fmu.outputs if v.type == "Real"]
                     vals = (C.c_double * len(reals))()

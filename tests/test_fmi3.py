@@ -39,7 +39,7 @@ from quadftc_sim.harness import FMU_DIR
 CIRCLE = Catalog.load().spec("scenario2_physical_mode2")
 
 FMI3_DIR = FMU_DIR / "fmi3"
-OK, ERROR = 0, 3
+OK, WARNING, ERROR = 0, 1, 3
 
 
 def fmu3_path(name: str) -> Path:
@@ -243,6 +243,19 @@ def status_of(call) -> int:
         return OK
     except FMICallException as e:
         return e.status
+
+
+def test_a_step_that_logs_a_warning_returns_fmi3_warning():
+    # quadftc with no input ever set: its first step warns of it (logged or not: logging is off
+    # here) and returns fmi3Warning (FMI 3.0, section 2.2.3); the steps after it return fmi3OK
+    s = Side(fmu3_path("quadftc"), 3, "c")
+    try:
+        s.init(1.0)
+        s.fmu.exitInitializationMode()
+        statuses = [s._step(s.c, k * 1e-3, 1e-3, True, *s._flag_refs) for k in range(3)]
+        assert statuses == [WARNING, OK, OK], s.log
+    finally:
+        s.free()
 
 
 def test_illegal_calls_are_errors_and_reset_recovers(testmodel):

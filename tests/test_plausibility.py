@@ -1,6 +1,7 @@
 """What a user's wrong wiring or first inputs look like to the controller (issue: plausibility
-warnings): each cause gets one warning naming the variable, its value and the likely cause; the
-status stays OK. Also a raw reference step, typed as a user types it, raises no flag."""
+warnings): each cause gets one warning naming the variable, its value and the likely cause, and
+the step that logged it returns fmi2Warning (FMI 2.0, section 2.1.3; every other step fmi2OK).
+Also a raw reference step, typed as a user types it, raises no flag."""
 import math
 
 import pytest
@@ -13,11 +14,12 @@ PHYSICAL = {"ftc_mode": 2, "thrust_limits": True, "F_max": 3.985}
 
 
 def fly(secs, h=1e-3, wire=lambda m: m, ctrl=None, plant=None, refs=lambda t: {"z_ref": 1.0}, set_inputs=True,
-        extent=None):
+        extent=None, statuses=None):
     """The pair in the physical setting from hover at 1 m, the plant's outputs passed to the
     controller through `wire` (a dict of the measurements in, the dict the controller gets
     out); returns the controller's warnings and the last failed_rotor and z. `extent`: a dict
-    that gets the largest |x|, |y| and |z - 1| of the flight."""
+    that gets the largest |x|, |y| and |z - 1| of the flight; `statuses`: a list that gets the
+    status of each of the controller's doSteps."""
     c, p = Slave(fmu_path("quadftc")), Slave(fmu_path("quadplant"))
     try:
         for k, v in (PHYSICAL | (ctrl or {})).items():
@@ -44,7 +46,10 @@ def fly(secs, h=1e-3, wire=lambda m: m, ctrl=None, plant=None, refs=lambda t: {"
                 exchange(t)
             for i in range(1, 5):
                 p.set(f"F_cmd_{i}", c.get(f"F_cmd_{i}"))
-            c.call("doStep", t, h)
+            # (fmpy's doStep drops the status; its fmi2DoStep wrapper returns it)
+            status = c.fmu.fmi2DoStep(c.fmu.component, t, h, 1)
+            if statuses is not None:
+                statuses.append(status)
             p.call("doStep", t, h)
             if extent is not None:
                 for n, v in (("x", p.get("x")), ("y", p.get("y")), ("z", p.get("z") - 1.0)):
@@ -64,8 +69,10 @@ def one(warnings, *words):
 
 
 def test_a_consistent_pair_warns_nothing():
-    warnings, failed, z = fly(3.0)
+    statuses = []
+    warnings, failed, z = fly(3.0, statuses=statuses)
     assert warnings == [] and failed == 0 and abs(z - 1.0) < 0.01
+    assert set(statuses) == {0}  # fmi2OK
 
 
 def test_angles_in_degrees():
@@ -90,12 +97,17 @@ def test_body_rates_left_unconnected():
 
 
 def test_inputs_never_set_before_the_first_step():
-    warnings, _, _ = fly(0.01, set_inputs=False)
+    statuses = []
+    warnings, _, _ = fly(0.01, set_inputs=False, statuses=statuses)
     one(warnings, "no input was set before the first step")
+    # the step that warned returns fmi2Warning (1), the others fmi2OK
+    assert statuses == [1] + [0] * 9
 
 
 def test_a_communication_step_beyond_the_tested_range():
-    warnings, _, _ = fly(0.2, h=0.05)
+    statuses = []
+    warnings, _, _ = fly(0.2, h=0.05, statuses=statuses)
+    assert statuses == [1, 0, 0, 0]
     w = one(warnings, "communication step h = 0.05 s", "beyond the tested range")
     assert "0.02" in w
 

@@ -106,6 +106,8 @@ pub struct Logger {
     pub(crate) call: &'static str,
     /// When set, every message is also recorded here (for tests of the runtime).
     pub capture: Option<Vec<String>>,
+    /// A message of status Warning was logged (passed on or not) since [`Logger::take_warned`].
+    warned: bool,
 }
 
 impl Logger {
@@ -137,6 +139,7 @@ impl Logger {
             buf: FixedBuf { bytes: [0; BUF], len: 0 },
             call: "",
             capture: None,
+            warned: false,
         }
     }
 
@@ -181,7 +184,26 @@ impl Logger {
             || self.enabled.get(Category::ALL.0 as usize).copied().unwrap_or(false)
     }
 
+    /// Whether a message of status Warning was logged since the last call, and clears it: a call
+    /// that logged one returns Warning, not OK (FMI 2.0 section 2.1.3, FMI 3.0 section 2.2.3:
+    /// Warning is the status of a call that had the logger report a problem), whether or not
+    /// the message's category was passed on.
+    pub fn take_warned(&mut self) -> bool {
+        std::mem::take(&mut self.warned)
+    }
+
+    /// `s`, the status of a call begun after [`Logger::take_warned`], as returned: `ok` becomes
+    /// `warning` if the call logged a warning.
+    pub fn status_of_call<S: PartialEq>(&mut self, s: S, ok: S, warning: S) -> S {
+        if self.take_warned() && s == ok {
+            warning
+        } else {
+            s
+        }
+    }
+
     pub fn log(&mut self, level: Level, cat: Category, args: fmt::Arguments) {
+        self.warned |= level == Level::Warning;
         if !self.enabled(cat, level) {
             return;
         }

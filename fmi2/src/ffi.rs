@@ -74,7 +74,7 @@ fn reply<T>(r: Result<Reply<T>, Error>, write: impl FnOnce(T)) -> sys::fmi2Statu
 }
 
 /// Runs `f` on the instance behind `c` (fmi_core::ffi::with: fmi2Error for NULL, a foreign
-/// pointer or a panic).
+/// pointer or a panic; OK becomes Warning when the call logged a warning).
 ///
 /// # Safety
 /// `c` is NULL or a pointer returned by `instantiate::<M>` and not yet freed.
@@ -83,7 +83,12 @@ unsafe fn with<M: Model>(
     f: impl FnOnce(&mut Instance<M>) -> sys::fmi2Status,
 ) -> sys::fmi2Status {
     // SAFETY: the caller's contract.
-    unsafe { fmi_core::ffi::with(c, INSTANCE_TAG, ERROR, f) }
+    let call = |inst: &mut Instance<M>| {
+        inst.core.logger.take_warned();
+        let s = f(inst);
+        inst.core.logger.status_of_call(s, sys::fmi2Status_fmi2OK, sys::fmi2Status_fmi2Warning)
+    };
+    unsafe { fmi_core::ffi::with(c, INSTANCE_TAG, ERROR, call) }
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -56,7 +56,7 @@ fn status<T>(r: Result<T, Error>) -> sys::fmi3Status {
 }
 
 /// Runs `f` on the instance behind `c` (fmi_core::ffi::with: fmi3Error for NULL, a foreign
-/// pointer or a panic).
+/// pointer or a panic; OK becomes Warning when the call logged a warning).
 ///
 /// # Safety
 /// `c` is NULL or a pointer returned by `instantiate_co_simulation::<M>` and not yet freed.
@@ -65,7 +65,12 @@ pub unsafe fn with<M: Model>(
     f: impl FnOnce(&mut Instance<M>) -> sys::fmi3Status,
 ) -> sys::fmi3Status {
     // SAFETY: the caller's contract.
-    unsafe { fmi_core::ffi::with(c, INSTANCE_TAG, ERROR, f) }
+    let call = |inst: &mut Instance<M>| {
+        inst.core.logger.take_warned();
+        let s = f(inst);
+        inst.core.logger.status_of_call(s, OK, sys::fmi3Status_fmi3Warning)
+    };
+    unsafe { fmi_core::ffi::with(c, INSTANCE_TAG, ERROR, call) }
 }
 
 // ---------------------------------------------------------------------------------------------

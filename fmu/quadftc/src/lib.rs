@@ -1017,14 +1017,19 @@ fn log_event(log: &mut Log, ev: Event, t: f64) {
                 Num(level.clamp(0.0, 1.0))
             ),
         );
+        // A note on the flag, not a problem of the call (a status Warning would stop a master
+        // that stops at warnings at every such flag): in the flag's category, status OK.
         if let Some((cmd, f_max)) = near_max {
-            log.warning(format_args!(
-                "{f}: rotor {} was commanded {} N, near F_max = {} N: if the plant's F_max is lower, this \
+            log.info(
+                LOG_FDI,
+                format_args!(
+                    "{f}: rotor {} was commanded {} N, near F_max = {} N: if the plant's F_max is lower, this \
                      is that mismatch and not a failure (set the same F_max on both FMUs)",
-                rotor + 1,
-                Num(cmd),
-                Num(f_max)
-            ));
+                    rotor + 1,
+                    Num(cmd),
+                    Num(f_max)
+                ),
+            );
         }
     }
     if let Event::Inconsistent { rotor, level, loe } = ev {

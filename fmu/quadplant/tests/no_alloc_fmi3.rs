@@ -67,11 +67,14 @@ fn no_allocation_in_the_plant_fmi3_step() {
     let (f, mut o) = ([1.594; 4], [0.0; 7]);
     let (mut e, mut term, mut early, mut last) = (false, false, false, 0.0);
     let (before, logged) = (allocations(), LOGGED.with(|a| a.get()));
+    let mut warned = 0;
     for k in 0..10_000 {
         unsafe {
             assert_eq!(api::set_float64::<Plant>(c, cmds.as_ptr(), 4, f.as_ptr(), 4), OK);
             let st = api::do_step::<Plant>(c, k as f64 * 1e-3, 1e-3, true, &mut e, &mut term, &mut early, &mut last);
-            assert_eq!(st, OK);
+            // the step the vehicle crashes in (it is not flown) logs that warning and returns it
+            assert!(st == OK || st == sys::fmi3Status_fmi3Warning, "{st}");
+            warned += (st != OK) as u32;
             assert_eq!(api::get_float64::<Plant>(c, outs.as_ptr(), 7, o.as_mut_ptr(), 7), OK);
         }
     }
@@ -79,6 +82,7 @@ fn no_allocation_in_the_plant_fmi3_step() {
     assert_eq!(o[6], 0.0, "rotor 2 lost its thrust inside the measured steps");
     assert!(LOGGED.with(|a| a.get()) > logged, "the fault was logged from inside a step");
     assert_eq!(n, 0, "{n} heap allocations in 10,000 plant steps");
+    assert_eq!(warned, 1, "one step returned fmi3Warning: the crash's");
     assert!(!e && !term && !early && (last - 10.0).abs() < 1e-9, "{last}");
     unsafe { api::free_instance::<Plant>(c) };
 }
