@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="quadplant" guid="{d967aaec-1b4a-51aa-a22c-d8ad93000049}" description="Quadcopter plant: the paper&apos;s model (Nguyen &amp; Hong 2019, eq. 1) or a rigid-body model, rotor limits, injectable faults, sensor noise, ground contact" author="quadftc developers" version="0.1.0" generationTool="quadftc fmi2-cs" variableNamingConvention="flat" numberOfEventIndicators="2">
+<fmiModelDescription fmiVersion="2.0" modelName="quadplant" guid="{50727639-65a3-5d8c-a3c8-d1a938d9f8b1}" description="Quadcopter plant: the paper&apos;s model (Nguyen &amp; Hong 2019, eq. 1) or a rigid-body model, rotor limits, injectable faults, sensor noise, ground contact" author="quadftc developers" version="0.1.0" generationTool="quadftc fmi2-cs" variableNamingConvention="flat" numberOfEventIndicators="2">
   <ModelExchange modelIdentifier="quadplant" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="quadplant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -114,19 +114,19 @@
     </ScalarVariable>
     <!-- index 9 -->
     <ScalarVariable name="F_offset_1" valueReference="8" description="Additive thrust loss of rotor 1 (Section 4.1 test)" causality="input" variability="continuous">
-      <Real unit="N" start="0"/>
+      <Real unit="N" min="0" start="0"/>
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="F_offset_2" valueReference="9" description="Additive thrust loss of rotor 2 (Section 4.1 test)" causality="input" variability="continuous">
-      <Real unit="N" start="0"/>
+      <Real unit="N" min="0" start="0"/>
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable name="F_offset_3" valueReference="10" description="Additive thrust loss of rotor 3" causality="input" variability="continuous">
-      <Real unit="N" start="0"/>
+      <Real unit="N" min="0" start="0"/>
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable name="F_offset_4" valueReference="11" description="Additive thrust loss of rotor 4" causality="input" variability="continuous">
-      <Real unit="N" start="0"/>
+      <Real unit="N" min="0" start="0"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="wind_x" valueReference="12" description="Wind input x (world, z up), added to the plant&apos;s wind from the next step on" causality="input" variability="continuous">

@@ -110,10 +110,16 @@ variable_table! { V, OWN;
         "1",
         "Loss of effectiveness of rotor 4 (0 healthy, 1 total loss)"
     ).min(0.0).max(1.0),
-    FOffset1 = Variable::input("F_offset_1", FOffset1, "N", "Additive thrust loss of rotor 1 (Section 4.1 test)"),
-    FOffset2 = Variable::input("F_offset_2", FOffset2, "N", "Additive thrust loss of rotor 2 (Section 4.1 test)"),
-    FOffset3 = Variable::input("F_offset_3", FOffset3, "N", "Additive thrust loss of rotor 3"),
-    FOffset4 = Variable::input("F_offset_4", FOffset4, "N", "Additive thrust loss of rotor 4"),
+    // A loss, not a gain: a rotor giving more than commanded reads to eq. (5) as a loss of the
+    // opposite rotor (docs/equations.md, eq. 5), a fault the paper's diagnosis does not cover.
+    FOffset1 = Variable::input("F_offset_1", FOffset1, "N", "Additive thrust loss of rotor 1 (Section 4.1 test)")
+        .min(0.0),
+    FOffset2 = Variable::input("F_offset_2", FOffset2, "N", "Additive thrust loss of rotor 2 (Section 4.1 test)")
+        .min(0.0),
+    FOffset3 = Variable::input("F_offset_3", FOffset3, "N", "Additive thrust loss of rotor 3")
+        .min(0.0),
+    FOffset4 = Variable::input("F_offset_4", FOffset4, "N", "Additive thrust loss of rotor 4")
+        .min(0.0),
     WindX = Variable::input("wind_x", WindX, "m/s", "Wind input x (world, z up), added to the plant's wind from the next step on")
         .min(-WIND_INPUT_MAX).max(WIND_INPUT_MAX),
     WindY = Variable::input("wind_y", WindY, "m/s", "Wind input y (world, z up), added to the plant's wind from the next step on")

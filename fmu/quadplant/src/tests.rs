@@ -391,3 +391,15 @@ fn a_nan_or_absurd_wind_input_is_refused_with_a_log_line() {
     i.set_real(&[V::WindX as u32, V::WindY as u32, V::WindZ as u32], &[-30.0, 12.0, 1.0]).unwrap();
     i.do_step(0.0, 1e-3, true).unwrap();
 }
+
+#[test]
+fn an_additive_thrust_loss_is_never_a_gain() {
+    // F_offset_i is a loss: a negative one (a rotor giving more than commanded, which eq. 5 reads
+    // as the opposite rotor's loss) is refused by the setters
+    for v in [V::FOffset1, V::FOffset2, V::FOffset3, V::FOffset4] {
+        let var = VARIABLES.iter().find(|x| x.vr == v as u32).unwrap();
+        let valid = |x| fmi_core::Instance::<Plant, fmi2_cs::states::Fmi2>::valid_real(var, x);
+        assert!(valid(0.0).is_ok() && valid(0.4).is_ok(), "{}", var.name);
+        assert!(valid(-0.5).unwrap_err().contains("outside [0, inf]"), "{}", var.name);
+    }
+}
