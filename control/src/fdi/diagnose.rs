@@ -35,7 +35,11 @@ pub fn diagnose(
     // Resting on the ground the readings are the ground's reaction (observe::REST_RATE): neither
     // a loss nor a wiring error.
     let judged = fresh && s.indicators.failed.is_none() && !obs.resting;
-    let event = if judged { implausible(s, g, obs, t) } else { Event::None };
+    // Near the ground a reading beyond a rotor's loss is the contact's reaction, not the model's
+    // or the wiring's: it is neither reported nor holds every flag (a rotor lost on the ground
+    // tips the vehicle over its legs: the hold let it roll over before the flag); only the
+    // rotor that reads it is set aside (flag).
+    let event = if judged && !obs.near_ground { implausible(s, g, obs, t) } else { Event::None };
     // Inputs in the wrong units or frame (plausibility) make every reading meaningless: no flag.
     let miswired = s.plausibility.raised & (crate::plausibility::DEGREES | crate::plausibility::Z_DOWN) != 0;
     let held = miswired || obs.resting || s.implausible_at.is_some_and(|t0| t - t0 < IMPLAUSIBLE_HOLD);
@@ -47,11 +51,10 @@ pub fn diagnose(
 /// healthy step, so there only the torque estimate, from the step residual, is judged); the
 /// run's first is reported.
 fn implausible(s: &mut State, g: &Gains, obs: &Observed, t: f64) -> Event {
-    let level = |i: usize| obs.f_o[i] / obs.f_prod[i].max(g.rule.cmd_floor);
-    let beyond = |i: usize| (!obs.long_steps && level(i) > LEVEL_PLAUSIBLE) || obs.loe[i] > LOE_PLAUSIBLE;
-    let Some(j) = (0..4).find(|&i| beyond(i)) else {
+    let Some(j) = (0..4).find(|&i| beyond(g, obs, i)) else {
         return Event::None;
     };
+    let level = |i: usize| obs.f_o[i] / obs.f_prod[i].max(g.rule.cmd_floor);
     let first = s.implausible_at.is_none();
     s.implausible_at = Some(t);
     if first {
@@ -59,6 +62,12 @@ fn implausible(s: &mut State, g: &Gains, obs: &Observed, t: f64) -> Event {
     } else {
         Event::None
     }
+}
+
+/// Whether rotor `i` reads beyond what a rotor can lose (LEVEL_PLAUSIBLE, LOE_PLAUSIBLE).
+fn beyond(g: &Gains, obs: &Observed, i: usize) -> bool {
+    let level = obs.f_o[i] / obs.f_prod[i].max(g.rule.cmd_floor);
+    (!obs.long_steps && level > LEVEL_PLAUSIBLE) || obs.loe[i] > LOE_PLAUSIBLE
 }
 
 /// While an implausible reading is recent: the levels are updated, but nothing is counted.
@@ -80,14 +89,20 @@ fn flag(cfg: &crate::Config, d: &Design, s: &mut State, g: &Gains, obs: &Observe
     // corrects with held measurements), and with a lag the model lacks they swing at any
     // step: in the physical FTC a flag needs the same rotor's torque estimate above the
     // partial-loss level.
-    let allow: [bool; 4] = if obs.long_steps || partial_on { obs.loe.map(|l| l > pr.level).into() } else { [true; 4] };
+    let mut allow: [bool; 4] =
+        if obs.long_steps || partial_on { obs.loe.map(|l| l > pr.level).into() } else { [true; 4] };
+    // Near the ground a rotor reading beyond its loss reads the contact (diagnose): not it.
+    let aside: [bool; 4] = std::array::from_fn(|i| obs.near_ground && beyond(g, obs, i));
+    for i in 0..4 {
+        allow[i] &= !aside[i];
+    }
     // Near the ground a contact's reaction reads as a loss for a few ticks (GROUND_BAND): a
     // flag there needs the reading to last GROUND_CONFIRM.
     let ground_ticks = if obs.near_ground { (GROUND_CONFIRM / cfg.ts).ceil() as u32 } else { 0 };
     let rule = IndicatorRule { n_trigger: g.rule.n_trigger.max(ground_ticks), ..g.rule };
     let mut flagged = s.indicators.update(&rule, &obs.f_o, &obs.f_prod, &at_max, fresh, &allow);
     if partial_on && flagged.is_none() && s.indicators.failed.is_none() {
-        if let Some(j) = partial_rule(s, pr, obs, fresh, ground_ticks) {
+        if let Some(j) = partial_rule(s, pr, obs, fresh, ground_ticks, &aside) {
             s.indicators.force_flag(j);
             flagged = Some(j);
         }
@@ -97,7 +112,14 @@ fn flag(cfg: &crate::Config, d: &Design, s: &mut State, g: &Gains, obs: &Observe
 
 /// Partial losses: the rotor whose torque estimate has been above its level for n_ticks (the
 /// largest estimate of those).
-fn partial_rule(s: &mut State, pr: &PartialRule, obs: &Observed, fresh: bool, ground_ticks: u32) -> Option<usize> {
+fn partial_rule(
+    s: &mut State,
+    pr: &PartialRule,
+    obs: &Observed,
+    fresh: bool,
+    ground_ticks: u32,
+    aside: &[bool; 4],
+) -> Option<usize> {
     let (loe, long_steps) = (&obs.loe, obs.long_steps);
     let mut best: Option<usize> = None;
     // At long steps the estimate changes only with a fresh measurement, one residual per
@@ -108,7 +130,7 @@ fn partial_rule(s: &mut State, pr: &PartialRule, obs: &Observed, fresh: bool, gr
     let need = need.max(ground_ticks.div_ceil(if long_steps { s.last_step_ticks.max(1) } else { 1 }));
     for i in 0..4 {
         if !long_steps || fresh {
-            s.partial_count[i] = if loe[i] > pr.level { s.partial_count[i].saturating_add(1) } else { 0 };
+            s.partial_count[i] = if loe[i] > pr.level && !aside[i] { s.partial_count[i].saturating_add(1) } else { 0 };
         }
         if s.partial_count[i] >= need && best.is_none_or(|b| loe[i] > loe[b]) {
             best = Some(i);
@@ -194,6 +216,28 @@ mod tests {
         lost.f_o[2] = 0.9 * s.f_prod[2];
         let free = Observed { near_ground: false, resting: false, ..lost };
         assert_eq!(diagnose(&cfg, d, &mut s, &g, &free, true, 1.0).0, Some(2));
+    }
+
+    #[test]
+    fn near_the_ground_a_reading_beyond_a_loss_sets_its_rotor_aside_and_holds_no_other() {
+        // a rotor lost before take-off tips the vehicle over its legs: the opposite rotor's
+        // torque estimate reads the contact (3.75), the lost rotor its loss
+        let cfg = testing::config();
+        let (g, d) = (testing::gains(&cfg), testing::design());
+        let n = (GROUND_CONFIRM / cfg.ts).ceil() as usize;
+        let mut s = State::new(&cfg, &g, &testing::hover());
+        let mut tipping = observed(Vector4::new(0.0, 1.0, 0.0, 3.75), s.f_prod);
+        tipping.f_o[1] = 0.95 * s.f_prod[1];
+        tipping.near_ground = true;
+        let flags: Vec<_> = (0..n).map(|k| diagnose(&cfg, d, &mut s, &g, &tipping, true, k as f64 * 1e-3)).collect();
+        assert!(flags.iter().all(|&(_, ev)| ev == Event::None), "not reported: {flags:?}");
+        assert_eq!(s.implausible_at, None);
+        assert_eq!(flags.iter().find_map(|&(f, _)| f), Some(1), "the lost rotor, once it lasted GROUND_CONFIRM");
+        // in the air the same reading is an inconsistency that holds every flag
+        let mut air = State::new(&cfg, &g, &testing::hover());
+        let free = Observed { near_ground: false, ..tipping };
+        let (flag, ev) = diagnose(&cfg, d, &mut air, &g, &free, true, 0.0);
+        assert!(flag.is_none() && matches!(ev, Event::Inconsistent { rotor: 3, .. }), "{ev:?}");
     }
 
     #[test]
