@@ -50,6 +50,12 @@ import numpy as np
 from quadftc_sim.harness import FMU_DIR, Trace
 
 PARAMS = ("m", "L", "Ix", "Iy", "Iz", "b", "d", "J_m", "K1", "K2", "K3", "K4", "K5", "K6", "g")
+# The plant's parameters of flight in moving air (docs/wind.md): the drag against the airspeed,
+# the spin-down lag (negative: motor_tau) and the mean wind's shear profile.
+AIR_PARAMS = ("motor_tau_down", "rotor_drag_x", "rotor_drag_y", "rotor_drag_z", "parasitic_drag_x",
+              "parasitic_drag_y", "parasitic_drag_z", "wind_speed", "wind_from", "wind_shear", "wind_z0")
+FT = 0.3048
+H_MIN, H_MAX, H_REF = 3 * FT, 1000 * FT, 20 * FT  # plant/src/wind.rs: the log profile's bounds and reference
 RECOVERED_TILT = math.radians(10.0)
 RECOVERED_RATE = 1.0  # rad/s, roll and pitch
 SUBSTEP = 1e-3  # the plant's sub-step, at most (MAX_SUBSTEP in plant/src/sim.rs; test_transition holds them equal)
@@ -63,7 +69,38 @@ def vehicle(plant_fmu: Path | None = None) -> dict[str, float]:
     start = {v.name: v.start for v in md.modelVariables}
     v = {n: float(start[n]) for n in PARAMS}
     v["F_max"], v["motor_tau"] = float(start["F_max"]), float(start["motor_tau"])
+    for n in AIR_PARAMS:
+        x = start[n]
+        v[n] = float({"true": 1.0, "false": 0.0}.get(str(x).lower(), x))
     return v
+
+
+def tau_down(v: dict) -> float:
+    """The spin-down lag the plant uses (plant/src/sim.rs: negative is motor_tau)."""
+    t = v.get("motor_tau_down", -1.0)
+    return t if t >= 0 else v["motor_tau"]
+
+
+def mean_wind(v: dict, z):
+    """The mean wind at altitude z (plant/src/wind.rs, Wind::mean: towards the azimuth opposite
+    wind_from, with the log profile if wind_shear); numbers or CasADi expressions."""
+    import casadi as ca
+
+    speed = v.get("wind_speed", 0.0)
+    if speed == 0.0:
+        return [0.0, 0.0, 0.0]
+    if v.get("wind_shear", 0.0):
+        h = ca.fmin(ca.fmax(z, H_MIN), H_MAX) if not isinstance(z, float) else min(max(z, H_MIN), H_MAX)
+        log = ca.log if not isinstance(z, float) else math.log
+        speed = speed * log(h / v["wind_z0"]) / math.log(H_REF / v["wind_z0"])
+    return [-math.cos(v["wind_from"]) * speed, -math.sin(v["wind_from"]) * speed, 0.0]
+
+
+def in_air(v: dict) -> bool:
+    """Whether the case's plant flies the model of docs/wind.md beyond the hover one: drag
+    against the airspeed, a spin-down lag of its own or a wind (the hover model keeps its bits)."""
+    return (any(v.get(n, 0.0) != 0.0 for n in AIR_PARAMS[1:7]) or tau_down(v) != v["motor_tau"]
+            or v.get("wind_speed", 0.0) != 0.0)
 
 
 @dataclass
@@ -78,6 +115,11 @@ class Problem:
     z_trace: np.ndarray  # the plant's altitude at each point of the native flight
     failed: int
     loss: float
+    # The flight in moving air (in_air), else None: the wind at the vehicle at the start of each
+    # model sub-step, less the mean wind at the native altitude there (one row a sub-step; the
+    # model adds the mean wind at its own altitude)
+    wind: np.ndarray | None = None
+    n_lag: int = 1      # in moving air: plant sub-steps per model sub-step (substep_in_air)
 
     @property
     def steps(self) -> int:
@@ -98,9 +140,18 @@ def quat_from_euler(phi: float, theta: float, psi: float) -> list[float]:
             cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy]
 
 
-def problem(spec, trace: Trace, v: dict, horizon: float, substep_max: float = SUBSTEP) -> Problem:
+def problem(spec, trace: Trace, v: dict, horizon: float, substep_max: float = SUBSTEP,
+            wind_held: bool = False) -> Problem:
     """The case (a resolved catalogue entry, catalog.Spec) from the communication point its
-    single fault enters at."""
+    single fault enters at.
+
+    In moving air (in_air) the wind at the vehicle is the native trace's (wind_at_x/y/z, the
+    wind the plant's next sub-step flies in), interpolated linearly between the communication
+    points to the model's sub-steps (`wind_held`: held over each step), with the mean wind's
+    share moved to the model's altitude (the shear profile). The rest (turbulence, gust) is
+    taken where the native vehicle was: the optimiser's vehicle deviates from it by metres over
+    the horizon, against turbulence scale lengths of 5 m (vertical) and 37 m (horizontal) at
+    5 m, and the field's advection at the native vehicle's speed is kept."""
     pl = spec.plant
     if (int(pl.get("model", 2)), bool(pl.get("thrust_limits", True)), bool(pl.get("rotor_reaction", True))) != (2, True, True):
         raise ValueError(f"{spec.name}: the model is of the rigid body with rotor limits and reaction torque")
@@ -127,13 +178,32 @@ def problem(spec, trace: Trace, v: dict, horizon: float, substep_max: float = SU
                    *quat_from_euler(c("phi", j0), c("theta", j0), c("psi", j0)),
                    c("p", j0), c("q", j0), c("r", j0), *lag])
     held = np.array([[c(f"F_cmd_{i}", j0 + j) for i in range(1, 5)] for j in range(steps)])
-    return Problem(spec.name, v, eff, h, max(1, math.ceil(h / substep_max - 1e-9)), x0, held,
-                   np.asarray(trace["z"][j0:j0 + steps + 1], dtype=float), f["rotor"] - 1, float(f["loss"]))
+    n_sub, n_lag = max(1, math.ceil(h / substep_max - 1e-9)), 1
+    wind = None
+    if in_air(v):
+        # (a model sub-step of a whole number of the plant's, substep_in_air)
+        n_plant = max(1, math.ceil(h / SUBSTEP - 1e-9))
+        n_sub = min(k for k in range(1, n_plant + 1) if n_plant % k == 0 and h / k <= substep_max * (1 + 1e-9))
+        n_lag = n_plant // n_sub
+        if "wind_at_x" not in trace.cols:
+            raise ValueError(f"{spec.name}: the trace has no wind_at_x/y/z")
+        w = np.array([trace[f"wind_at_{a}"][j0:j0 + steps + 1] for a in "xyz"], dtype=float).T
+        z = np.asarray(trace["z"][j0:j0 + steps + 1], dtype=float)
+        frac = np.zeros(n_sub) if wind_held else np.arange(n_sub) / n_sub
+        ws = (w[:-1, None, :] + frac[None, :, None] * (w[1:] - w[:-1])[:, None, :]).reshape(-1, 3)
+        zs = (z[:-1, None] + frac[None, :] * (z[1:] - z[:-1])[:, None]).reshape(-1)
+        wind = ws - np.array([mean_wind(v, float(zk)) for zk in zs])
+    return Problem(spec.name, v, eff, h, n_sub, x0, held,
+                   np.asarray(trace["z"][j0:j0 + steps + 1], dtype=float), f["rotor"] - 1, float(f["loss"]), wind, n_lag)
 
 
 def substep(P: Problem):
-    """One plant sub-step as a CasADi function (x, u) -> x."""
+    """One plant sub-step as a CasADi function (x, u) -> x; in moving air (P.wind set)
+    (x, u, w) -> x with w the sub-step's row of P.wind (substep_in_air)."""
     import casadi as ca
+
+    if P.wind is not None:
+        return substep_in_air(P)
 
     v, hs = P.v, P.h / P.n_sub
     inertia = ca.DM([v["Ix"], v["Iy"], v["Iz"]])
@@ -178,14 +248,89 @@ def substep(P: Problem):
     return ca.Function("substep", [x, u], [ca.vertcat(sn[0:6], sn[6:10] / ca.norm_2(sn[6:10]), sn[10:13], lag1)])
 
 
+def substep_in_air(P: Problem):
+    """The plant's sub-step in moving air (Quad::substep with rigid_body_rhs_in_air) as a CasADi
+    function (x, u, w) -> x: the drag K4..K6 and Aero::force (the rotor drag
+    R diag(dx, dy, dz) R^T v_air and the parasitic R |v_b| diag(cx, cy, cz) v_b) against the
+    airspeed v - wind, the wind w + the mean wind at the sub-step's starting altitude, held over
+    the sub-step as the plant holds it; each rotor's lag with motor_tau while its command is at
+    or above its lagged command and motor_tau_down below (motor::lag_towards_asymmetric, without
+    its snap of 1e-12 N). A model sub-step of P.n_lag plant sub-steps (problem() picks a whole
+    number) advances the lag over each of them and flies the mean of their thrusts, torques and
+    rotor speeds: the plant's impulses over the sub-step (its reaction torque exactly), where
+    substep's coarser sub-step applies the lagged thrust of the sub-step's end throughout."""
+    import casadi as ca
+
+    v, hs = P.v, P.h / P.n_sub
+    inertia = ca.DM([v["Ix"], v["Iy"], v["Iz"]])
+    k_rot = ca.DM([v["K1"], v["K2"], v["K3"]])
+    k_tr = ca.DM([v["K4"], v["K5"], v["K6"]])
+    d_rot = ca.DM([v["rotor_drag_x"], v["rotor_drag_y"], v["rotor_drag_z"]])
+    c_par = ca.DM([v["parasitic_drag_x"], v["parasitic_drag_y"], v["parasitic_drag_z"]])
+    x, u, wr = ca.SX.sym("x", 17), ca.SX.sym("u", 4), ca.SX.sym("w", 3)
+    a_of = lambda tau: 1.0 - math.exp(-hs / P.n_lag / tau) if tau > 0 else 1.0  # noqa: E731
+    a_up, a_dn = a_of(v["motor_tau"]), a_of(tau_down(v))
+    lag0 = lag1 = x[13:17]
+    fs = []
+    for _ in range(P.n_lag):
+        lag1 = ca.vertcat(*[lag1[i] + (u[i] - lag1[i]) * ca.if_else(u[i] < lag1[i], a_dn, a_up) for i in range(4)])
+        fs.append(P.eff * lag1)
+    f0, f1 = P.eff * lag0, sum(fs) / P.n_lag
+
+    def omega_r(f):  # as substep's smoothed at zero speed, less its offset at speed: each speed
+        # within 2e-3 rad/s of the plant's at 200 rad/s and more (substep's is 1 rad/s low, which
+        # precesses a cruise's spin by millimetres of altitude over 2 s)
+        w = [ca.sqrt(ca.fmax(f[i], 0) / v["b"] + 1.0) for i in range(4)]
+        w = [wi - 1.0 / wi for wi in w]
+        return w[1] + w[3] - w[0] - w[2]
+
+    om = sum(omega_r(f) for f in fs) / P.n_lag
+    tau_z = -v["J_m"] * (omega_r(fs[-1]) - omega_r(f0)) / hs
+    thrust = ca.sum1(f1)
+    kd = v["d"] / v["b"]
+    torque = ca.vertcat(v["L"] * (f1[3] - f1[1]), v["L"] * (f1[2] - f1[0]),
+                        kd * (f1[0] - f1[1] + f1[2] - f1[3]) + tau_z)
+    wind = wr + ca.vertcat(*mean_wind(v, x[2]))  # at the sub-step's start, held over it
+
+    def rhs(s):
+        q = s[6:10] / ca.norm_2(s[6:10])
+        w = s[10:13]
+        R = ca.vertcat(
+            ca.horzcat(1 - 2 * (q[2] ** 2 + q[3] ** 2), 2 * (q[1] * q[2] - q[0] * q[3]), 2 * (q[1] * q[3] + q[0] * q[2])),
+            ca.horzcat(2 * (q[1] * q[2] + q[0] * q[3]), 1 - 2 * (q[1] ** 2 + q[3] ** 2), 2 * (q[2] * q[3] - q[0] * q[1])),
+            ca.horzcat(2 * (q[1] * q[3] - q[0] * q[2]), 2 * (q[2] * q[3] + q[0] * q[1]), 1 - 2 * (q[1] ** 2 + q[2] ** 2)))
+        v_air = s[3:6] - wind
+        vb = R.T @ v_air
+        # |v_b| smoothed at zero airspeed by 1e-6 m/s (the plant's norm is 0 there)
+        aero = R @ (-(d_rot + c_par * ca.sqrt(ca.sumsqr(vb) + 1e-12)) * vb)
+        acc = R[:, 2] * (thrust / v["m"]) - k_tr * v_air / v["m"] + aero / v["m"] - ca.vertcat(0, 0, v["g"])
+        mom = inertia * w + ca.vertcat(0, 0, v["J_m"] * om)
+        dw = (torque - ca.cross(w, mom) - k_rot * w) / inertia
+        p = s[6:10]
+        dq = 0.5 * ca.vertcat(-p[1] * w[0] - p[2] * w[1] - p[3] * w[2], p[0] * w[0] + p[2] * w[2] - p[3] * w[1],
+                              p[0] * w[1] - p[1] * w[2] + p[3] * w[0], p[0] * w[2] + p[1] * w[1] - p[2] * w[0])
+        return ca.vertcat(s[3:6], acc, dq, dw)
+
+    s = x[0:13]
+    k1 = rhs(s)
+    k2 = rhs(s + hs / 2 * k1)
+    k3 = rhs(s + hs / 2 * k2)
+    k4 = rhs(s + hs * k3)
+    sn = s + hs / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return ca.Function("substep_in_air", [x, u, wr],
+                       [ca.vertcat(sn[0:6], sn[6:10] / ca.norm_2(sn[6:10]), sn[10:13], lag1)])
+
+
 def fly(P: Problem, phi, commands: np.ndarray) -> np.ndarray:
     """The model's states at every sub-step under commands held over each step."""
     x = np.asarray(P.x0, dtype=float)
     out = [x]
+    k = 0
     for u in np.clip(commands, 0.0, P.v["F_max"]):
         for _ in range(P.n_sub):
-            x = np.asarray(phi(x, u)).ravel()
+            x = np.asarray(phi(x, u) if P.wind is None else phi(x, u, P.wind[k])).ravel()
             out.append(x)
+            k += 1
     return np.array(out)
 
 
@@ -216,7 +361,8 @@ def optimise(P: Problem, phi, start: np.ndarray, recovered: bool, max_iter: int 
     o.subject_to(U[:, 0] == P.held[0])  # decided before the fault shows
     o.subject_to(o.bounded(0, ca.vec(U[:, 1:]), fmax))
     held = ca.horzcat(*[U[:, j] for j in range(M) for _ in range(ns)])
-    o.subject_to(X[:, 1:] == phi.map(N)(X[:, :-1], held))
+    air = [] if P.wind is None else [ca.DM(P.wind[:N].T)]
+    o.subject_to(X[:, 1:] == phi.map(N)(X[:, :-1], held, *air))
     z0 = P.x0[2]
     o.subject_to(z0 - X[2, :] <= s)
     if recovered:
@@ -258,6 +404,8 @@ def study(P: Problem, save: Path | None = None, relaxed_only: bool = False) -> d
     out = {"name": P.name, "margin": P.margin, "loss": P.loss, "step": P.h, "motor_tau": P.v["motor_tau"],
            "model_error": replay(P, phi), "controller_drop": float(np.max(P.z_trace[0] - P.z_trace)),
            "controller_model_drop": float(np.max(P.x0[2] - on_model[:, 2]))}
+    if P.wind is not None:
+        out["motor_tau_down"] = tau_down(P.v)
 
     def best(start, recovered):
         r = optimise(P, phi, start, recovered)
@@ -332,17 +480,40 @@ def tilted_spin(v: dict, rho: float, m: float | None = None) -> dict:
             "n": xs[1:4].tolist()}
 
 
-def lost_entries(results: Path, seed: int) -> list[dict]:
-    """The catalogue entries of a campaign's lost runs (drawn again from its seed)."""
+def campaign_meta(results: Path) -> dict:
+    return json.loads((results.parent / "campaign.json").read_text()) if (results.parent / "campaign.json").exists() else {}
+
+
+def lost_entries(results: Path, seed: int, select=None) -> list[dict]:
+    """The catalogue entries of a campaign's lost runs (drawn again from its seed; a wind
+    campaign's, "kind": "wind", with wind_campaign.draw_wind_cases), those whose results row
+    `select` takes if given."""
     from quadftc_sim.campaign import controller_defaults, draw_cases, fmu_path
 
     rows = list(csv.DictReader(open(results)))
-    meta = json.loads((results.parent / "campaign.json").read_text()) if (results.parent / "campaign.json").exists() else {}
+    meta = campaign_meta(results)
     d = controller_defaults(fmu_path("quadftc"))
-    cases = draw_cases(meta.get("runs", max(int(r["id"]) for r in rows) + 1), meta.get("seed", seed), d["m"], d["g"],
-                       meta.get("tell_motor_tau", True), tuple(meta.get("window", (10.0, 20.0))), meta.get("after", 20.0),
-                       meta.get("vehicle_mass"), d["vehicle"], meta.get("raw_steps", False))
-    return [cases[int(r["id"])]["entry"] for r in rows if r.get("status") == "ok" and r["survived"] == "0"]
+    runs, seed = meta.get("runs", max(int(r["id"]) for r in rows) + 1), meta.get("seed", seed)
+    if meta.get("kind") == "wind":
+        from quadftc_sim.wind_campaign import draw_wind_cases
+
+        # (as campaign.run_campaign draws them)
+        cases = draw_wind_cases(runs, seed, d["m"], d["g"], meta.get("tell_motor_tau", True), False,
+                                tuple(meta.get("window", (10.0, 20.0))), meta.get("after", 20.0),
+                                meta.get("vehicle_mass"), d["vehicle"], d["vehicle"].get("K4", 0.01))
+    elif meta.get("kind", "fault") != "fault":
+        raise ValueError(f"{results}: a campaign of kind {meta['kind']} has no losses to study")
+    else:
+        cases = draw_cases(runs, seed, d["m"], d["g"], meta.get("tell_motor_tau", True),
+                           tuple(meta.get("window", (10.0, 20.0))), meta.get("after", 20.0), meta.get("vehicle_mass"),
+                           d["vehicle"], meta.get("raw_steps", False))
+    return [cases[int(r["id"])]["entry"] for r in rows if r.get("status") == "ok" and r["survived"] == "0"
+            and (select is None or select(r))]
+
+
+def case_name(results: Path, row: dict) -> str:
+    """The catalogue name of a results row's case."""
+    return f"{'wind' if campaign_meta(results).get('kind') == 'wind' else 'case'}-{row['id']}"
 
 
 VERDICTS = {"unflyable": "cannot be flown", "flyable": "can be flown", "open": "open",
@@ -373,7 +544,7 @@ def flyable_markdown(results: Path, rows: list[dict], band: float, command: str)
     from quadftc_sim.campaign import wilson
 
     ran = [r for r in csv.DictReader(open(results)) if r.get("status") == "ok"]
-    lost = {f"case-{r['id']}" for r in ran if r["survived"] == "0"}
+    lost = {case_name(results, r) for r in ran if r["survived"] == "0"}
     verdicts = {r["name"]: verdict_of(r, band) for r in rows if r["name"] in lost}
     unflyable = sum(v == "unflyable" for v in verdicts.values())
     survived = len(ran) - len(lost)
@@ -387,14 +558,36 @@ def flyable_markdown(results: Path, rows: list[dict], band: float, command: str)
         "(counted as flyable).", "",
         f"Survival over what can be flown: {100 * p:.2f} % [{100 * lo:.2f}, {100 * hi:.2f}] "
         f"({survived}/{len(ran) - unflyable})", "",
-        markdown([r for r in rows if r["name"] in lost], band), ""])
+        markdown([r for r in rows if r["name"] in lost], band, wind_classes(results)), ""])
 
 
-def markdown(rows: list[dict], band: float) -> str:
+def wind_classes(results: Path) -> dict | None:
+    """A wind campaign's case classes by case name (its results rows), else None."""
+    if campaign_meta(results).get("kind") != "wind":
+        return None
+    return {case_name(results, r): r for r in csv.DictReader(open(results)) if r.get("status") == "ok"}
+
+
+def markdown(rows: list[dict], band: float, wind: dict | None = None) -> str:
+    """The table of the study; with `wind` (wind_classes) a wind campaign's, with each case's
+    class: ground speed, turbulence, gust, feasibility, F_max x hover and both lags."""
     def cell(r):
         if r["status"] == "not solved":
             return "-"
         return f"{100 * r['drop']:.0f}" + ("" if r["converged"] else " (not converged)")
+
+    if wind is not None:
+        lines = ["| case | speed (m/s) | turbulence | gust | feasible | F_max x hover | lag up / down (ms) | "
+                 "step (ms) | controller (cm) | relaxed optimum (cm) | recovered optimum (cm) | verdict |",
+                 "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+        for r in sorted(rows, key=lambda r: (wind[r["name"]]["turbulence"] != "none", r["margin"])):
+            c = wind[r["name"]]
+            lines.append(f"| {r['name']} | {float(c['speed']):.1f} | {c['turbulence']} | {'yes' if c['gust'] == '1' else 'no'} | "
+                         f"{'yes' if c['feasible'] == '1' else 'no'} | {float(c['f_max_x_hover']):.2f} | "
+                         f"{1e3 * float(c['motor_tau']):.0f} / {1e3 * float(c['motor_tau_down']):.0f} | "
+                         f"{1e3 * r['step']:g} | {100 * min(r['controller_drop'], 9.99):.0f} | {cell(r['relaxed'])} | "
+                         f"{cell(r['recovered'])} | {VERDICTS[verdict_of(r, band)]} |")
+        return "\n".join(lines)
 
     lines = [f"| case | loss | margin | step (ms) | lag (ms) | controller (cm) | relaxed optimum (cm) | "
              f"recovered optimum (cm) | verdict |", "|---|---|---|---|---|---|---|---|---|"]
@@ -423,6 +616,10 @@ def main(argv=None) -> int:
     ap.add_argument("--save", type=Path, help="write each case's flights (controller and optima) to DIR/<case>.npz")
     ap.add_argument("--relaxed-only", action="store_true",
                     help="solve the relaxed problem only: shows what cannot be flown, in half the time")
+    ap.add_argument("--turbulence", nargs="*", choices=["none", "light", "moderate", "severe"],
+                    help="a wind campaign: only these turbulence levels")
+    ap.add_argument("--feasible-only", action="store_true",
+                    help="a wind campaign: only the cruises the two rotors left can hold (its column feasible)")
     ap.add_argument("--tilted-spin", action="store_true",
                     help="print the spinning hover's pair thrust against the opposite rotor's share, and stop")
     a = ap.parse_args(argv)
@@ -445,7 +642,13 @@ def main(argv=None) -> int:
     kept = {r["name"]: r for r in (json.loads(out.read_text()) if out.exists() else [])
             if all(r.get(k) == x for k, x in settings.items())
             and (a.relaxed_only or r["recovered"]["status"] != "not solved")}
-    lost = [e for e in lost_entries(a.results, a.seed) if e["faults"][0]["loss"] >= a.min_loss]
+    def select(r):
+        return ((not a.turbulence or r.get("turbulence") in a.turbulence)
+                and (not a.feasible_only or r.get("feasible") == "1"))
+
+    if (a.turbulence or a.feasible_only) and campaign_meta(a.results).get("kind") != "wind":
+        ap.error("--turbulence and --feasible-only select a wind campaign's classes")
+    lost = [e for e in lost_entries(a.results, a.seed, select) if e["faults"][0]["loss"] >= a.min_loss]
     v, cat = vehicle(), Catalog.load()
     band = float(cat.resolve(lost[0]).windows["lost_band"]) if lost else 0.5
     rows = []
@@ -468,6 +671,11 @@ def main(argv=None) -> int:
             # (after each case, with the rows not yet reached: a study resumes)
             later = [x for n, x in kept.items() if n not in {y["name"] for y in rows}]
             out.write_text(json.dumps(rows + later, indent=1))
+    # (the rows of the lost runs a class selection left out are kept)
+    names = {e["name"] for e in lost}
+    others = ({e["name"] for e in lost_entries(a.results, a.seed) if e["faults"][0]["loss"] >= a.min_loss} - names
+              if a.turbulence or a.feasible_only else set())
+    rows += [x for n, x in kept.items() if n in others]
     out.write_text(json.dumps(rows, indent=1))
     command = " ".join([".venv/bin/python studies/transition.py", *(argv if argv is not None else sys.argv[1:])])
     text = flyable_markdown(a.results, rows, band, command)
