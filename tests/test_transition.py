@@ -124,3 +124,40 @@ def test_what_can_be_flown_counts_apart_only_what_the_study_shows_unflyable(tmp_
     assert "Lost: 3 of 1000 runs" in text and "1 cannot be flown by any controller, 1 can, 0 open; 1 not studied" in text
     assert "Survival over what can be flown: 99.80 %" in text and "(997/999)" in text, text
     assert "| case-1 |" in text and text.count("cannot be flown") == 2, text
+
+
+# Two lost cruises of the wind campaign (seed 606, docs/wind.md), rebuilt with draw_wind_cases
+# and ended 3 s after the loss: wind-807 in still air (9.2 m/s, a 43 ms spin-up and 86 ms
+# spin-down lag, 5 ms steps), wind-441 in light turbulence (1.4 m/s against a 7 m/s mean
+# airspeed, 33 / 67 ms, 1 ms steps); neither with sensor noise.
+WIND_CASES = {"wind-807": "none", "wind-441": "light"}
+
+
+@pytest.fixture(scope="module")
+def flown_in_wind(tmp_path_factory):
+    from quadftc_sim.campaign import controller_defaults, fmu_path
+    from quadftc_sim.wind_campaign import draw_wind_cases
+
+    d = controller_defaults(fmu_path("quadftc"))
+    cases = draw_wind_cases(1000, 606, d["m"], d["g"], True)
+    entries = []
+    for name, level in WIND_CASES.items():
+        c = cases[int(name.split("-")[1])]
+        assert c["turbulence"] == level and c["feasible"] == 1 and c["noise"] == 0
+        entries.append(c["entry"] | {"stop": c["t_fault"] + 3.0})
+    tmp = tmp_path_factory.mktemp("wind_traces")
+    rows = run_batch(entries, trace_dir=tmp)
+    assert [r["status"] for r in rows] == ["ok"] * len(entries)
+    cat, v = Catalog.load(), vehicle()
+    return {e["name"]: (cat.resolve(e), load_trace(tmp / f"{e['name']}.npy"), v) for e in entries}
+
+
+@pytest.mark.parametrize("name", list(WIND_CASES))
+def test_the_model_is_the_plant_in_wind(flown_in_wind, name):
+    spec, trace, v = flown_in_wind[name]
+    P = problem(spec, trace, v, horizon=1.5)
+    assert P.wind is not None and P.v["motor_tau_down"] > P.v["motor_tau"] > 0
+    assert P.x0[2] == pytest.approx(5.0, abs=0.1), "at cruise altitude"
+    # still air: the plant's model (drag against the airspeed, the asymmetric lag) to the
+    # millimetre, as in hover; light turbulence: the wind sampled at the communication points
+    assert replay(P) < 1e-3
