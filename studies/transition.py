@@ -525,15 +525,19 @@ def verdict_of(r: dict, band: float) -> str:
     the model's error against the native flight, and no worse than the controller's own commands
     on the model (an answer above a flight the model already has is not an optimum); `flyable`: a
     recovered flight within the band by that error, its commands flown again on the model; else
-    `open`, or `solver` where IPOPT ended above the controller's flight."""
+    `open`, or `solver` where IPOPT ended above the controller's flight. The band is the
+    reference's, the drops are from the altitude at the fault's point: `ref_offset` (that
+    altitude above the reference, the wind campaign's rows) widens the band for `unflyable` where
+    positive and narrows it for `flyable` where negative."""
     rel, rec = r["relaxed"], r["recovered"]
+    off = r.get("ref_offset", 0.0)
     # (rows written before the controller's flight on the model was kept: the native flight and
     # the model's largest difference from it)
     on_model = r.get("controller_model_drop", r["controller_drop"] + r["model_error"])
     err = r["model_error"]
-    if rel["converged"] and rel["drop"] > band + err:
+    if rel["converged"] and rel["drop"] > band + err + max(off, 0.0):
         return "unflyable" if rel["drop"] <= on_model + 1e-3 else "solver"
-    if rec.get("ends_recovered", rec["converged"]) and rec["drop"] <= band - err:
+    if rec.get("ends_recovered", rec["converged"]) and rec["drop"] <= band - err + min(off, 0.0):
         return "flyable"
     return "open"
 
@@ -578,14 +582,15 @@ def markdown(rows: list[dict], band: float, wind: dict | None = None) -> str:
 
     if wind is not None:
         lines = ["| case | speed (m/s) | turbulence | gust | feasible | F_max x hover | lag up / down (ms) | "
-                 "step (ms) | controller (cm) | relaxed optimum (cm) | recovered optimum (cm) | verdict |",
-                 "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+                 "step (ms) | at the fault, above the reference (cm) | controller (cm) | relaxed optimum (cm) | "
+                 "recovered optimum (cm) | verdict |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for r in sorted(rows, key=lambda r: (wind[r["name"]]["turbulence"] != "none", r["margin"])):
             c = wind[r["name"]]
             lines.append(f"| {r['name']} | {float(c['speed']):.1f} | {c['turbulence']} | {'yes' if c['gust'] == '1' else 'no'} | "
                          f"{'yes' if c['feasible'] == '1' else 'no'} | {float(c['f_max_x_hover']):.2f} | "
                          f"{1e3 * float(c['motor_tau']):.0f} / {1e3 * float(c['motor_tau_down']):.0f} | "
-                         f"{1e3 * r['step']:g} | {100 * min(r['controller_drop'], 9.99):.0f} | {cell(r['relaxed'])} | "
+                         f"{1e3 * r['step']:g} | {100 * r.get('ref_offset', math.nan):.1f} | "
+                         f"{100 * min(r['controller_drop'], 9.99):.0f} | {cell(r['relaxed'])} | "
                          f"{cell(r['recovered'])} | {VERDICTS[verdict_of(r, band)]} |")
         return "\n".join(lines)
 
@@ -657,15 +662,18 @@ def main(argv=None) -> int:
             run_batch(lost, trace_dir=Path(d))
         for e in lost:
             P = problem(cat.resolve(e), load_trace(Path(d) / f"{e['name']}.npy"), v, a.horizon, a.substep)
+            # (a cruise's altitude at the fault against its reference's: the band is about the latter)
+            ref = e.get("reference")
+            offset = {"ref_offset": float(P.x0[2] - ref["z"])} if isinstance(ref, dict) and ref.get("type") == "line" else {}
             old = kept.get(e["name"])
             if old is not None and abs(old["controller_drop"] - float(np.max(P.z_trace[0] - P.z_trace))) < 1e-9:
-                rows.append(old)
+                rows.append(old | offset)
                 continue
             if a.only and e["name"] not in a.only:
                 continue
             if a.save:
                 a.save.mkdir(parents=True, exist_ok=True)
-            r = study(P, a.save, a.relaxed_only) | settings
+            r = study(P, a.save, a.relaxed_only) | settings | offset
             print(json.dumps(r), file=sys.stderr, flush=True)
             rows.append(r)
             # (after each case, with the rows not yet reached: a study resumes)

@@ -161,3 +161,15 @@ def test_the_model_is_the_plant_in_wind(flown_in_wind, name):
     # still air: the plant's model (drag against the airspeed, the asymmetric lag) to the
     # millimetre, as in hover; light turbulence: the wind sampled at the communication points
     assert replay(P) < 1e-3
+
+
+def test_a_cruise_above_its_reference_at_the_fault_may_drop_that_much_more():
+    from transition import verdict_of
+
+    row = {"name": "wind-1", "model_error": 0.01, "controller_drop": 0.9, "controller_model_drop": 0.9,
+           "relaxed": {"converged": True, "drop": 0.53, "status": "Solve_Succeeded"},
+           "recovered": {"converged": True, "ends_recovered": True, "drop": 0.6, "status": "Solve_Succeeded"}}
+    assert verdict_of(row, 0.5) == "unflyable" and verdict_of(row | {"ref_offset": -0.02}, 0.5) == "unflyable"
+    assert verdict_of(row | {"ref_offset": 0.03}, 0.5) == "open", "0.53 m from 3 cm above the reference is within 0.5 m of it"
+    row["relaxed"]["drop"], row["recovered"]["drop"] = 0.3, 0.47
+    assert verdict_of(row, 0.5) == "flyable" and verdict_of(row | {"ref_offset": -0.03}, 0.5) == "open"
