@@ -31,6 +31,14 @@ docs/ftc_real_motors.md, section 8 (a minute to half an hour per case). The rows
 transition.json beside results.csv (a case solved with the same settings is not solved again),
 and flyable.md beside it says what the campaign survives over the runs some controller can fly
 (`cargo xtask results` carries it). Needs CasADi: `pip install -e "python[studies]"`.
+
+A wind campaign's results.csv (campaign.json's "kind": "wind", docs/wind.md) gives its lost
+cruises (wind_campaign.draw_wind_cases), `--turbulence none light` and `--feasible-only` select
+classes; the model is then the plant in moving air (substep_in_air: the drag against the
+airspeed, the asymmetric lag, the native trace's wind at the vehicle):
+
+    .venv/bin/python studies/transition.py target/campaign_wind/results.csv --relaxed-only --substep 0.002
+        --min-loss 0.5 --turbulence none light --feasible-only
 """
 
 from __future__ import annotations
