@@ -237,23 +237,37 @@ def substep(P: Problem):
 
     def rhs(s):
         q = s[6:10] / ca.norm_2(s[6:10])
-        w = s[10:13]
         ez = ca.vertcat(2 * (q[1] * q[3] + q[0] * q[2]), 2 * (q[2] * q[3] - q[0] * q[1]), 1 - 2 * (q[1] ** 2 + q[2] ** 2))
         acc = ez * (thrust / v["m"]) - k_tr * s[3:6] / v["m"] - ca.vertcat(0, 0, v["g"])
-        mom = inertia * w + ca.vertcat(0, 0, v["J_m"] * om)
-        dw = (torque - ca.cross(w, mom) - k_rot * w) / inertia
-        p = s[6:10]
-        dq = 0.5 * ca.vertcat(-p[1] * w[0] - p[2] * w[1] - p[3] * w[2], p[0] * w[0] + p[2] * w[2] - p[3] * w[1],
-                              p[0] * w[1] - p[1] * w[2] + p[3] * w[0], p[0] * w[2] + p[1] * w[1] - p[2] * w[0])
-        return ca.vertcat(s[3:6], acc, dq, dw)
+        return ca.vertcat(s[3:6], acc, rotation_rhs(v, s, torque, om, inertia, k_rot))
 
-    s = x[0:13]
+    return ca.Function("substep", [x, u], [ca.vertcat(rk4(rhs, x[0:13], hs), lag1)])
+
+
+def rotation_rhs(v: dict, s, torque, om, inertia, k_rot):
+    """The quaternion's and the body rates' derivatives of the rigid body (eq. 1 with the rotors'
+    gyroscopic term, quad_model::dynamics) at state `s`."""
+    import casadi as ca
+
+    w = s[10:13]
+    mom = inertia * w + ca.vertcat(0, 0, v["J_m"] * om)
+    dw = (torque - ca.cross(w, mom) - k_rot * w) / inertia
+    p = s[6:10]
+    dq = 0.5 * ca.vertcat(-p[1] * w[0] - p[2] * w[1] - p[3] * w[2], p[0] * w[0] + p[2] * w[2] - p[3] * w[1],
+                          p[0] * w[1] - p[1] * w[2] + p[3] * w[0], p[0] * w[2] + p[1] * w[1] - p[2] * w[0])
+    return ca.vertcat(dq, dw)
+
+
+def rk4(rhs, s, hs):
+    """One RK4 step of `hs` from `s`, the quaternion normalised after it (as the plant does)."""
+    import casadi as ca
+
     k1 = rhs(s)
     k2 = rhs(s + hs / 2 * k1)
     k3 = rhs(s + hs / 2 * k2)
     k4 = rhs(s + hs * k3)
     sn = s + hs / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    return ca.Function("substep", [x, u], [ca.vertcat(sn[0:6], sn[6:10] / ca.norm_2(sn[6:10]), sn[10:13], lag1)])
+    return ca.vertcat(sn[0:6], sn[6:10] / ca.norm_2(sn[6:10]), sn[10:13])
 
 
 def substep_in_air(P: Problem):
@@ -302,7 +316,6 @@ def substep_in_air(P: Problem):
 
     def rhs(s):
         q = s[6:10] / ca.norm_2(s[6:10])
-        w = s[10:13]
         R = ca.vertcat(
             ca.horzcat(1 - 2 * (q[2] ** 2 + q[3] ** 2), 2 * (q[1] * q[2] - q[0] * q[3]), 2 * (q[1] * q[3] + q[0] * q[2])),
             ca.horzcat(2 * (q[1] * q[2] + q[0] * q[3]), 1 - 2 * (q[1] ** 2 + q[3] ** 2), 2 * (q[2] * q[3] - q[0] * q[1])),
@@ -312,21 +325,9 @@ def substep_in_air(P: Problem):
         # |v_b| smoothed at zero airspeed by 1e-6 m/s (the plant's norm is 0 there)
         aero = R @ (-(d_rot + c_par * ca.sqrt(ca.sumsqr(vb) + 1e-12)) * vb)
         acc = R[:, 2] * (thrust / v["m"]) - k_tr * v_air / v["m"] + aero / v["m"] - ca.vertcat(0, 0, v["g"])
-        mom = inertia * w + ca.vertcat(0, 0, v["J_m"] * om)
-        dw = (torque - ca.cross(w, mom) - k_rot * w) / inertia
-        p = s[6:10]
-        dq = 0.5 * ca.vertcat(-p[1] * w[0] - p[2] * w[1] - p[3] * w[2], p[0] * w[0] + p[2] * w[2] - p[3] * w[1],
-                              p[0] * w[1] - p[1] * w[2] + p[3] * w[0], p[0] * w[2] + p[1] * w[1] - p[2] * w[0])
-        return ca.vertcat(s[3:6], acc, dq, dw)
+        return ca.vertcat(s[3:6], acc, rotation_rhs(v, s, torque, om, inertia, k_rot))
 
-    s = x[0:13]
-    k1 = rhs(s)
-    k2 = rhs(s + hs / 2 * k1)
-    k3 = rhs(s + hs / 2 * k2)
-    k4 = rhs(s + hs * k3)
-    sn = s + hs / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    return ca.Function("substep_in_air", [x, u, wr],
-                       [ca.vertcat(sn[0:6], sn[6:10] / ca.norm_2(sn[6:10]), sn[10:13], lag1)])
+    return ca.Function("substep_in_air", [x, u, wr], [ca.vertcat(rk4(rhs, x[0:13], hs), lag1)])
 
 
 def fly(P: Problem, phi, commands: np.ndarray) -> np.ndarray:
