@@ -8,6 +8,7 @@ use std::ffi::{c_char, c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use crate::instance::{Error, FmuState, Instance};
+use crate::logging::Logger;
 use crate::model::Model;
 use crate::states::{Call, Dialect};
 
@@ -41,6 +42,36 @@ pub unsafe fn with<T, R: Copy>(c: *mut c_void, tag: u64, refused: R, f: impl FnO
         return refused;
     }
     catch_unwind(AssertUnwindSafe(|| f(&mut comp.inst))).unwrap_or(refused)
+}
+
+/// A standard's C statuses for a call that succeeded, succeeded with a warning, and failed.
+#[derive(Clone, Copy)]
+pub struct Statuses<S> {
+    pub ok: S,
+    pub warning: S,
+    pub error: S,
+}
+
+/// Runs the C call `f` on the instance behind `c` as [`with`] does (`error` for NULL, a
+/// foreign pointer or a panic) and returns `warning` for `ok` when the call logged a warning
+/// (FMI 2.0 section 2.1.3, FMI 3.0 section 2.2.3): `logger` is the instance's.
+///
+/// # Safety
+/// `c` is NULL or a pointer returned by `into_handle::<T>` and not yet freed.
+pub unsafe fn call<T, S: Copy + PartialEq>(
+    c: *mut c_void,
+    tag: u64,
+    st: Statuses<S>,
+    logger: fn(&mut T) -> &mut Logger,
+    f: impl FnOnce(&mut T) -> S,
+) -> S {
+    let call = |inst: &mut T| {
+        logger(inst).take_warned();
+        let s = f(inst);
+        logger(inst).status_of_call(s, st.ok, st.warning)
+    };
+    // SAFETY: the caller's contract.
+    unsafe { with(c, tag, st.error, call) }
 }
 
 /// Frees the instance behind `c` (and with it every FMU state it holds).

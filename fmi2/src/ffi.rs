@@ -54,6 +54,8 @@ impl CLogger {
 const INSTANCE_TAG: u64 = 0x5146_5443_494e_5354; // "QFTCINST"
 
 const ERROR: sys::fmi2Status = sys::fmi2Status_fmi2Error;
+const STATUSES: fmi_core::ffi::Statuses<sys::fmi2Status> =
+    fmi_core::ffi::Statuses { ok: sys::fmi2Status_fmi2OK, warning: sys::fmi2Status_fmi2Warning, error: ERROR };
 
 fn status(r: Result<(), Error>) -> sys::fmi2Status {
     match r {
@@ -73,7 +75,7 @@ fn reply<T>(r: Result<Reply<T>, Error>, write: impl FnOnce(T)) -> sys::fmi2Statu
     }
 }
 
-/// Runs `f` on the instance behind `c` (fmi_core::ffi::with: fmi2Error for NULL, a foreign
+/// Runs `f` on the instance behind `c` (fmi_core::ffi::call: fmi2Error for NULL, a foreign
 /// pointer or a panic; OK becomes Warning when the call logged a warning).
 ///
 /// # Safety
@@ -83,12 +85,7 @@ unsafe fn with<M: Model>(
     f: impl FnOnce(&mut Instance<M>) -> sys::fmi2Status,
 ) -> sys::fmi2Status {
     // SAFETY: the caller's contract.
-    let call = |inst: &mut Instance<M>| {
-        inst.core.logger.take_warned();
-        let s = f(inst);
-        inst.core.logger.status_of_call(s, sys::fmi2Status_fmi2OK, sys::fmi2Status_fmi2Warning)
-    };
-    unsafe { fmi_core::ffi::with(c, INSTANCE_TAG, ERROR, call) }
+    unsafe { fmi_core::ffi::call(c, INSTANCE_TAG, STATUSES, |i: &mut Instance<M>| &mut i.core.logger, f) }
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -47,6 +47,8 @@ const INSTANCE_TAG: u64 = 0x5146_5443_494e_5333; // "QFTCINS3"
 
 const OK: sys::fmi3Status = sys::fmi3Status_fmi3OK;
 const ERROR: sys::fmi3Status = sys::fmi3Status_fmi3Error;
+const STATUSES: fmi_core::ffi::Statuses<sys::fmi3Status> =
+    fmi_core::ffi::Statuses { ok: OK, warning: sys::fmi3Status_fmi3Warning, error: ERROR };
 
 fn status<T>(r: Result<T, Error>) -> sys::fmi3Status {
     match r {
@@ -55,7 +57,7 @@ fn status<T>(r: Result<T, Error>) -> sys::fmi3Status {
     }
 }
 
-/// Runs `f` on the instance behind `c` (fmi_core::ffi::with: fmi3Error for NULL, a foreign
+/// Runs `f` on the instance behind `c` (fmi_core::ffi::call: fmi3Error for NULL, a foreign
 /// pointer or a panic; OK becomes Warning when the call logged a warning).
 ///
 /// # Safety
@@ -65,12 +67,7 @@ pub unsafe fn with<M: Model>(
     f: impl FnOnce(&mut Instance<M>) -> sys::fmi3Status,
 ) -> sys::fmi3Status {
     // SAFETY: the caller's contract.
-    let call = |inst: &mut Instance<M>| {
-        inst.core.logger.take_warned();
-        let s = f(inst);
-        inst.core.logger.status_of_call(s, OK, sys::fmi3Status_fmi3Warning)
-    };
-    unsafe { fmi_core::ffi::with(c, INSTANCE_TAG, ERROR, call) }
+    unsafe { fmi_core::ffi::call(c, INSTANCE_TAG, STATUSES, |i: &mut Instance<M>| &mut i.core.logger, f) }
 }
 
 // ---------------------------------------------------------------------------------------------
