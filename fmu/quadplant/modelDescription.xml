@@ -682,10 +682,10 @@
       <Unknown index="28" dependencies="56 57 58 59 60"/>
       <Unknown index="29" dependencies="56 57 58 59 60"/>
       <Unknown index="30" dependencies="56 57 58 59 60"/>
-      <Unknown index="31" dependencies=""/>
-      <Unknown index="32" dependencies=""/>
-      <Unknown index="33" dependencies=""/>
-      <Unknown index="34" dependencies=""/>
+      <Unknown index="31" dependencies="1 5 9 43 44 45 52 54 80 120 134"/>
+      <Unknown index="32" dependencies="2 6 10 43 44 45 52 54 80 120 134"/>
+      <Unknown index="33" dependencies="3 7 11 43 44 45 52 54 80 120 134"/>
+      <Unknown index="34" dependencies="4 8 12 43 44 45 52 54 80 120 134"/>
       <Unknown index="35" dependencies="52 54"/>
       <Unknown index="36" dependencies=""/>
       <Unknown index="37" dependencies=""/>

@@ -206,6 +206,13 @@ impl Sim {
                 paper's eq. (1) in still air"
                 .into());
         }
+        if c.ground && c.pos0[2] < 0.0 {
+            // z is up from the ground: a negative start is a z-down (NED) altitude, or a typo.
+            return Err(format!(
+                "z0 = {:?} m is below the ground (z points up and 0 is on the ground: {:?} m up is z0 = {:?})",
+                c.pos0[2], -c.pos0[2], -c.pos0[2]
+            ));
+        }
         let mut rotors = Rotors::new(c.f_max, c.thrust_limits, c.motor_tau);
         rotors.reaction = c.rotor_reaction;
         if env.motor_tau_down >= 0.0 {
@@ -246,6 +253,13 @@ impl Sim {
     /// Sets the world-frame wind input [m/s], added to the wind model's and held until set again.
     pub fn set_wind_input(&mut self, w: Vector3<f64>) {
         self.wind.input = w;
+    }
+
+    /// The thrusts at the start, before any step, with the inputs `u`: what the rotors give in
+    /// their start state (hover trim in the air, at rest on the ground; without a lag, the
+    /// command), as Model Exchange reports them (Sim::me_thrust).
+    pub fn set_start_thrust(&mut self, u: &me::Inputs) {
+        self.quad.rotors.produced = self.me_thrust(u);
     }
 
     /// The measurement at this communication point (draws the noise: call once per point).

@@ -274,10 +274,10 @@
     <InitialUnknown valueReference="27" dependencies="55 56 57 58 59"/>
     <InitialUnknown valueReference="28" dependencies="55 56 57 58 59"/>
     <InitialUnknown valueReference="29" dependencies="55 56 57 58 59"/>
-    <InitialUnknown valueReference="30" dependencies=""/>
-    <InitialUnknown valueReference="31" dependencies=""/>
-    <InitialUnknown valueReference="32" dependencies=""/>
-    <InitialUnknown valueReference="33" dependencies=""/>
+    <InitialUnknown valueReference="30" dependencies="0 4 8 42 43 44 51 53 79 119 133"/>
+    <InitialUnknown valueReference="31" dependencies="1 5 9 42 43 44 51 53 79 119 133"/>
+    <InitialUnknown valueReference="32" dependencies="2 6 10 42 43 44 51 53 79 119 133"/>
+    <InitialUnknown valueReference="33" dependencies="3 7 11 42 43 44 51 53 79 119 133"/>
     <InitialUnknown valueReference="34" dependencies="51 53"/>
     <InitialUnknown valueReference="35" dependencies=""/>
     <InitialUnknown valueReference="36" dependencies=""/>

@@ -171,13 +171,13 @@ variable_table! { V, OWN;
             V::NoisePos as u32, V::NoiseVel as u32, V::NoiseAngle as u32, V::NoiseRate as u32, V::Seed as u32,
         ]),
     F1 = Variable::output("F_1", F1, "N", "Thrust produced by rotor 1")
-        .initial_depends_on(&[]),
+        .initial_depends_on(&start_thrust_knowns(V::FCmd1, V::Loss1, V::FOffset1)),
     F2 = Variable::output("F_2", F2, "N", "Thrust produced by rotor 2")
-        .initial_depends_on(&[]),
+        .initial_depends_on(&start_thrust_knowns(V::FCmd2, V::Loss2, V::FOffset2)),
     F3 = Variable::output("F_3", F3, "N", "Thrust produced by rotor 3")
-        .initial_depends_on(&[]),
+        .initial_depends_on(&start_thrust_knowns(V::FCmd3, V::Loss3, V::FOffset3)),
     F4 = Variable::output("F_4", F4, "N", "Thrust produced by rotor 4")
-        .initial_depends_on(&[]),
+        .initial_depends_on(&start_thrust_knowns(V::FCmd4, V::Loss4, V::FOffset4)),
     OnGround = Variable::discrete_output("on_ground", OnGround, Type::Boolean, "The vehicle rests on the ground (z = \
         0)")
         .initial_depends_on(&[V::Z0 as u32, V::Ground as u32]),
@@ -394,6 +394,24 @@ impl L {
     }
 }
 
+/// What a rotor's thrust at the start depends on (Sim::set_start_thrust): its inputs, where the
+/// vehicle starts (hover trim in the air), its limits and lag, and the hover thrust m g / 4.
+const fn start_thrust_knowns(cmd: V, loss: V, offset: V) -> [u32; 11] {
+    [
+        cmd as u32,
+        loss as u32,
+        offset as u32,
+        V::Z0 as u32,
+        V::Ground as u32,
+        V::FMax as u32,
+        V::ThrustLimits as u32,
+        V::MotorTau as u32,
+        V::MotorTauDown as u32,
+        VEHICLE,
+        VEHICLE + 14,
+    ]
+}
+
 /// The table: the plant's own variables, then the vehicle (value references from V::COUNT).
 pub static VARIABLES: [Variable; V::COUNT + 15] = with_vehicle(OWN);
 const VEHICLE: u32 = V::COUNT as u32;
@@ -473,6 +491,10 @@ pub struct Plant {
     t0: f64,
     /// What Model Exchange keeps beside the plant (the held noise, the rotors' last speeds).
     me: MeState,
+    /// The F_max warning was logged (initialize runs again after each setter in Initialization
+    /// Mode: one line, not one per run). Not serialized: a log-only flag.
+    #[serde(skip)]
+    warned_f_max: bool,
 }
 
 /// The Model Exchange states, in the order of the state vector (quad_plant::sim::me).
@@ -663,11 +685,26 @@ impl Model for Plant {
         &TERMINALS
     }
     fn new() -> Self {
-        Plant { sim: None, t0: 0.0, me: MeState::default() }
+        Plant { sim: None, t0: 0.0, me: MeState::default(), warned_f_max: false }
     }
 
-    fn initialize(&mut self, io: &mut Store, t: f64, _log: &mut Log) -> Result<(), ModelError> {
-        self.sim = Some(Sim::with_environment(&config(io, t), &environment(io, t))?);
+    fn initialize(&mut self, io: &mut Store, t: f64, log: &mut Log) -> Result<(), ModelError> {
+        let cfg = config(io, t);
+        let mut sim = Sim::with_environment(&cfg, &environment(io, t))?;
+        let hover = cfg.vehicle.hover_thrust();
+        if cfg.thrust_limits && cfg.f_max <= hover && !self.warned_f_max {
+            self.warned_f_max = true;
+            // Not refused: a user may mean to watch it fall (the controller refuses it).
+            log.warning(format_args!(
+                "{}: F_max = {} N is not above the hover thrust m g / 4 = {} N: four rotors cannot hold the \
+                 vehicle (F_max is one rotor's largest thrust)",
+                log.call(),
+                Num(cfg.f_max),
+                Num(hover)
+            ));
+        }
+        sim.set_start_thrust(&inputs(io));
+        self.sim = Some(sim);
         self.t0 = t;
         self.me = MeState::new(io.real(V::NoisePeriod));
         self.write_outputs(io);

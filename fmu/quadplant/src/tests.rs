@@ -403,3 +403,77 @@ fn an_additive_thrust_loss_is_never_a_gain() {
         assert!(valid(-0.5).unwrap_err().contains("outside [0, inf]"), "{}", var.name);
     }
 }
+
+// --- what the start says (fmi2ExitInitializationMode)
+
+/// A plant in Initialization Mode with `set`, recording every log line with its level.
+type Lines = std::sync::Arc<std::sync::Mutex<Vec<(fmi_core::logging::Level, String)>>>;
+fn initializing(set: &[(V, f64)]) -> (fmi2_cs::Instance<Plant>, Lines) {
+    let lines = Lines::default();
+    let sink = lines.clone();
+    let mut i = fmi2_cs::Instance::<Plant>::instantiate("p", &fmi2_cs::guid_of::<Plant>(), None, true, move |m| {
+        sink.lock().unwrap().push((m.level, m.message.to_string()))
+    })
+    .unwrap();
+    i.setup_experiment(None, 0.0, None).unwrap();
+    i.enter_initialization_mode().unwrap();
+    for &(v, x) in set {
+        i.set_real(&[v as u32], &[x]).unwrap();
+    }
+    (i, lines)
+}
+
+#[test]
+fn a_start_below_the_ground_is_refused_naming_z0() {
+    // z is up: z0 = -1 is a z-down altitude (or a typo), not "start on the ground"
+    let (mut i, lines) = initializing(&[(V::Z0, -1.0)]);
+    assert!(i.exit_initialization_mode().is_err());
+    let log = lines.lock().unwrap().iter().map(|l| l.1.clone()).collect::<Vec<_>>().join("\n");
+    assert!(log.contains("fmi2ExitInitializationMode") && log.contains("z0 = -1") && log.contains("z0 = 1"), "{log}");
+    // Without the ground z is a coordinate like any other.
+    let (mut i, _) = initializing(&[(V::Z0, -1.0)]);
+    i.set_boolean(&[V::Ground as u32], &[false]).unwrap();
+    i.exit_initialization_mode().unwrap();
+    let mut z = [0.0];
+    i.get_real(&[V::Z as u32], &mut z).unwrap();
+    assert_eq!(z, [-1.0]);
+}
+
+#[test]
+fn an_f_max_below_the_hover_thrust_is_warned_of_once() {
+    let (mut i, lines) = initializing(&[(V::Z0, 1.0), (V::FMax, 1.5)]);
+    // initialize runs again for each getter after a setter in Initialization Mode
+    for x in [1.0, 2.0] {
+        i.set_real(&[V::Z0 as u32], &[x]).unwrap();
+        i.get_real(&[V::Z as u32], &mut [0.0]).unwrap();
+    }
+    i.exit_initialization_mode().unwrap();
+    let warned: Vec<_> =
+        lines.lock().unwrap().iter().filter(|l| l.0 == fmi_core::logging::Level::Warning).cloned().collect();
+    assert_eq!(warned.len(), 1, "{warned:?}");
+    assert!(warned[0].1.contains("F_max = 1.5 N") && warned[0].1.contains("1.594"), "{warned:?}");
+    // A ceiling above the hover thrust says nothing.
+    let (mut i, lines) = initializing(&[(V::Z0, 1.0), (V::FMax, 1.7)]);
+    i.exit_initialization_mode().unwrap();
+    assert!(lines.lock().unwrap().iter().all(|l| l.0 != fmi_core::logging::Level::Warning));
+}
+
+#[test]
+fn the_thrusts_at_the_start_are_those_the_rotors_start_with() {
+    let thrusts = |set: &[(V, f64)]| {
+        let (mut i, _) = initializing(set);
+        i.exit_initialization_mode().unwrap();
+        let mut f = [0.0; 4];
+        i.get_real(&[V::F1 as u32, V::F2 as u32, V::F3 as u32, V::F4 as u32], &mut f).unwrap();
+        f
+    };
+    let hover = quad_model::Vehicle::default().hover_thrust();
+    // In the air with a lag: hover trim, less a rotor lost from the start.
+    let f = thrusts(&[(V::Z0, 1.0), (V::MotorTau, 0.03), (V::Loss2, 1.0)]);
+    assert_eq!(f, [hover, 0.0, hover, hover]);
+    // On the ground: at rest.
+    assert_eq!(thrusts(&[(V::MotorTau, 0.03)]), [0.0; 4]);
+    // Without a lag a rotor gives its command (clamped) from the start, as under Model Exchange.
+    let f = thrusts(&[(V::Z0, 1.0), (V::FCmd1, 1.2), (V::FCmd3, 9.0)]);
+    assert_eq!(f, [1.2, 0.0, F_MAX_DEFAULT, 0.0]);
+}
