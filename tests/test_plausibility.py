@@ -84,6 +84,54 @@ def test_angles_in_degrees():
     assert failed == 0, warnings
 
 
+@pytest.mark.parametrize("names,words", [(("phi_dot", "theta_dot", "psi_dot", "p", "q", "r"), ("phi, theta", "degrees")),
+                                         (("phi_dot", "theta_dot", "psi_dot"), ("phi, theta", "degrees")),
+                                         (("p", "q", "r"), ("p, q", "degrees per second"))])
+def test_rates_in_degrees_per_second(names, words):
+    # Euler rates in deg/s (the angles in rad) made the attitude law's rate feedback 57 times too
+    # strong: a rotor was flagged 0.12 s into an x_ref step, with no warning, and p q r in deg/s
+    # too crashed; p q r alone in deg/s went unnoticed. Now one warning within 0.1 s of the step
+    # and no flag.
+    deg = lambda m: m | {n: math.degrees(m[n]) for n in names}
+    ext = {}
+    warnings, failed, _ = fly(3.0, wire=deg, refs=lambda t: {"z_ref": 1.0, "x_ref": 1.0 if t >= 1.0 else 0.0},
+                              extent=ext)
+    w = one(warnings, *words)
+    at = float(w.split(" at ")[1].split(" s after")[0])
+    assert 1.0 < at < 1.1, w
+    assert failed == 0 and len(warnings) == 1, warnings
+
+
+def test_a_heading_wrapped_at_pi_flies_as_the_continuous_one():
+    # Most simulators wrap yaw into (-pi, pi]: the controller reads a jump of 2 pi at each wrap.
+    # Held at psi_ref = pi with sensor noise the heading wraps back and forth: that flight is the
+    # one with a continuous heading (to rounding), with no warning.
+    wrap = lambda a: (a + math.pi) % (2 * math.pi) - math.pi
+    noise = {"noise_angle": 2e-4, "noise_rate": 2e-3, "noise_pos": 1e-3, "noise_vel": 2e-3, "seed": 3}
+    runs = {}
+    for name, wire in (("continuous", lambda m: m), ("wrapped", lambda m: m | {"psi": wrap(m["psi"])})):
+        ext, seen = {}, []
+        tap = lambda m, wire=wire, seen=seen: (seen.append(m["psi"]), wire(m))[1]
+        warnings, failed, z = fly(8.0, wire=tap, plant=noise, extent=ext,
+                                  refs=lambda t: {"z_ref": 1.0, "psi_ref": math.pi if t >= 0.5 else 0.0})
+        runs[name] = (warnings, failed, ext, seen)
+    (w_c, f_c, ext_c, psi_c), (w_w, f_w, ext_w, psi_w) = runs["continuous"], runs["wrapped"]
+    assert w_c == w_w == [] and f_c == f_w == 0, (w_c, w_w)
+    # (the plant's own heading crossed pi: the wrapped wiring did wrap)
+    assert max(psi_c) > math.pi > min(psi_c[-500:]), max(psi_c)
+    assert all(abs(ext_w[k] - ext_c[k]) < 1e-6 for k in ext_c), (ext_c, ext_w)
+    assert abs(psi_w[-1] - psi_c[-1]) < 1e-6
+
+
+def test_a_heading_is_turned_the_short_way():
+    # psi_ref = 3 pi / 2 typed from 0 is a turn of -pi / 2, not of 3 pi / 2
+    seen = []
+    tap = lambda m: (seen.append(m["psi"]), m)[1]
+    warnings, failed, _ = fly(6.0, wire=tap, refs=lambda t: {"z_ref": 1.0, "psi_ref": 1.5 * math.pi if t >= 0.5 else 0.0})
+    assert warnings == [] and failed == 0
+    assert abs(seen[-1] + 0.5 * math.pi) < 0.01 and max(seen) < 0.01, (seen[-1], max(seen))
+
+
 def test_altitude_positive_down():
     down = lambda m: m | {"z": -m["z"], "z_dot": -m["z_dot"]}
     warnings, _, _ = fly(2.0, wire=down)

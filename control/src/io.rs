@@ -18,6 +18,43 @@ pub struct Inputs {
     pub psi_ref: f64,
 }
 
+/// The measured heading made continuous. A plant that wraps psi into (-pi, pi] (most
+/// simulators do; quadplant's is continuous) reads a jump of 2 pi at each wrap, which the
+/// attitude law would fly as a full turn back and the diagnosis read as a yaw torque. Where
+/// the measurement jumps by more than pi (a turn of 157 rad/s at 20 ms steps, beyond any
+/// vehicle's) whole turns are added; a continuous heading passes bit for bit.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Heading {
+    /// the last measured psi, as measured
+    pub last: f64,
+    /// the whole turns (a multiple of 2 pi) added to it
+    pub turns: f64,
+}
+
+impl Heading {
+    pub fn new(psi: f64) -> Self {
+        Heading { last: psi, turns: 0.0 }
+    }
+
+    /// The continuous heading of the measurement `psi`.
+    pub fn continuous(&mut self, psi: f64) -> f64 {
+        let jump = psi - self.last;
+        if jump.abs() > std::f64::consts::PI {
+            self.turns -= std::f64::consts::TAU * (jump / std::f64::consts::TAU).round();
+        }
+        self.last = psi;
+        if self.turns == 0.0 {
+            psi
+        } else {
+            psi + self.turns
+        }
+    }
+
+    pub fn is_finite(&self) -> bool {
+        self.last.is_finite() && self.turns.is_finite()
+    }
+}
+
 /// The controller's outputs after one tick.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Outputs {
@@ -79,4 +116,23 @@ pub enum Sample {
     Late,
     /// the measurement of an earlier tick, held
     Held,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::{PI, TAU};
+
+    #[test]
+    fn a_heading_wrapped_at_pi_is_made_continuous_and_a_continuous_one_passes_bit_for_bit() {
+        let wrap = |a: f64| (a + PI).rem_euclid(TAU) - PI;
+        let (mut wrapped, mut continuous) = (Heading::new(0.0), Heading::new(0.0));
+        // a turn of 3 revolutions at 12.7 rad/s (the spin mode's) sampled every 20 ms, and back
+        for k in (0..750).chain((0..750).rev()) {
+            let psi = 0.254 * k as f64;
+            assert!((wrapped.continuous(wrap(psi)) - psi).abs() < 1e-12, "k = {k}");
+            assert_eq!(continuous.continuous(psi).to_bits(), psi.to_bits());
+        }
+        assert_eq!(continuous.turns, 0.0);
+    }
 }

@@ -32,7 +32,7 @@ mod testing;
 
 use std::sync::Arc;
 
-use nalgebra::Vector4;
+use nalgebra::{Vector3, Vector4};
 use quad_model::kinematics::body_from_euler_rates;
 use serde::{Deserialize, Serialize};
 
@@ -44,7 +44,7 @@ pub use control::references::{four_rotor_heading, YAW_RESUME_RATE};
 pub use control::wrap_pi;
 pub use design::{filter_scale, Design, LagFactors};
 pub use fdi::observer_y;
-pub use io::{Event, Inputs, Outputs, Sample};
+pub use io::{Event, Heading, Inputs, Outputs, Sample};
 pub use state::State;
 pub use supervisor::{
     SPIN_EXTRA_ETA_MIN, SPIN_EXTRA_MARGIN, SPIN_EXTRA_SETTLE, SPIN_EXTRA_SHARE, SPIN_PROBE_ETA_MIN, SPIN_PROBE_WAIT,
@@ -79,12 +79,19 @@ impl TryFrom<Stored> for Controller {
     }
 }
 
-/// The inputs with the body rates the configuration asks for (the measure stage).
-pub fn measured(cfg: &Config, inp: &Inputs) -> Inputs {
-    if cfg.body_rates_from_euler {
-        Inputs { body_rates: body_from_euler_rates(&inp.euler, &inp.euler_rates), ..*inp }
-    } else {
+/// The inputs with the heading made continuous (`heading`) and the body rates the
+/// configuration asks for (the measure stage).
+pub fn measured(cfg: &Config, heading: &mut Heading, inp: &Inputs) -> Inputs {
+    let psi = heading.continuous(inp.euler[2]);
+    let inp = if psi == inp.euler[2] {
         *inp
+    } else {
+        Inputs { euler: Vector3::new(inp.euler[0], inp.euler[1], psi), ..*inp }
+    };
+    if cfg.body_rates_from_euler {
+        Inputs { body_rates: body_from_euler_rates(&inp.euler, &inp.euler_rates), ..inp }
+    } else {
+        inp
     }
 }
 
@@ -93,7 +100,7 @@ impl Controller {
     /// its first tick (tick 0, at the start time).
     pub fn new(cfg: Config, g: &Gains, inp: &Inputs) -> Result<Self, String> {
         let design = Arc::new(Design::new(&cfg)?);
-        let inp = &measured(&cfg, inp);
+        let inp = &measured(&cfg, &mut Heading::new(inp.euler[2]), inp);
         let mut c = Controller { cfg, design, state: State::new(&cfg, g, inp) };
         c.tick(g, inp, Sample::Answered);
         c.state.answered = true;
@@ -225,7 +232,7 @@ impl Controller {
         let (cfg, d, s) = (&self.cfg, &*self.design, &mut self.state);
         let t = s.ticks as f64 * cfg.ts;
         let fresh = how != Sample::Held;
-        let inp = &measured(cfg, inp);
+        let inp = &measured(cfg, &mut s.heading, inp);
         // The references as flown: raw jumps shaped to what the vehicle can follow.
         let shaped = if cfg.shape_references { s.shaper.shape(&g.shape, &d.reach, inp, fresh, cfg.ts) } else { *inp };
         if let Some((var, value)) = s.shaper.ff.first {

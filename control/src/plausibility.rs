@@ -3,8 +3,12 @@
 //! Each cause is raised once per run (the FMU logs it as a warning and carries on: the standard
 //! has no status for a suspicious input). Checked on fresh measurements before any flag (after
 //! a failure the spin mode's motion is not the model's):
-//! - angles in degrees (or rates in degrees): over a window the change of roll or pitch is
+//! - angles in degrees (or rates in degrees): within a window the change of roll or pitch is
 //!   about 57 times (or a 57th of) the integral of its rate; roll or pitch beyond a full turn;
+//!   judged at every measurement, so that it is raised within the first tenth of a radian of
+//!   a manoeuvre, before a flag (rates 57 times too large flag a rotor within 0.12 s);
+//! - body rates in degrees: within a window p, q integrate to about 57 times (or a 57th of)
+//!   the body rates the Euler angles and their rates give (kinematics, exact for a rigid body);
 //! - altitude positive down: the vertical velocity changes against what the thrust commanded
 //!   gives, over two windows in a row, while the altitude runs away from its reference (the
 //!   altitude loop of a z positive down is unstable). Without the runaway, wind fools the test:
@@ -24,11 +28,18 @@ pub const DEGREES: u8 = 1;
 pub const Z_DOWN: u8 = 2;
 pub const RATES_UNCONNECTED: u8 = 4;
 pub const FEED_FORWARD: u8 = 8;
+pub const BODY_DEGREES: u8 = 16;
+/// The causes that make every reading of the diagnosis meaningless: no rotor is flagged.
+pub const MISWIRED: u8 = DEGREES | Z_DOWN | BODY_DEGREES;
 
 /// Length of a check window [s].
 pub const WINDOW: f64 = 0.25;
 /// The smallest angle change [rad] and velocity change [m/s] a window judges.
 const MIN_TURN: f64 = 0.1;
+/// The smallest integral of a rate [rad] a window judges: rates in deg/s read a turn 57 times
+/// the vehicle's, and the controller's reaction to them flags a rotor within a few hundredths
+/// of a radian of rate integral, before the vehicle has turned 2 mrad.
+const MIN_RATE_TURN: f64 = 0.03;
 const MIN_DV: f64 = 0.3;
 /// The altitude error [m] of a runaway (the shaped reference is within centimetres in flight,
 /// decimetres in severe turbulence).
@@ -42,7 +53,7 @@ pub struct Plausibility {
     /// causes found so far (bits)
     pub raised: u8,
     /// the value that raised each cause, by bit index (for the log)
-    pub value: [f64; 4],
+    pub value: [f64; 5],
     /// the feed-forward of FEED_FORWARD: 0..5 for x_ref_dot .. z_ref_dot, x_ref_ddot .. z_ref_ddot
     pub ff_var: u8,
     /// body rates and Euler rates at the first measurement, and whether the body rates have
@@ -54,6 +65,9 @@ pub struct Plausibility {
     pub t: f64,
     pub angles0: [f64; 2],
     pub rate_int: [f64; 2],
+    /// the integrals of p, q and of the p, q the Euler angles and rates give
+    pub body_int: [f64; 2],
+    pub kin_int: [f64; 2],
     pub vz0: f64,
     pub acc_int: f64,
     /// windows in a row in which the vertical velocity went against the thrust
@@ -82,21 +96,38 @@ impl Plausibility {
         for i in 0..2 {
             self.rate_int[i] += inp.euler_rates[i] * h;
         }
+        if body_rates {
+            let kin = quad_model::kinematics::body_from_euler_rates(e, &inp.euler_rates);
+            for i in 0..2 {
+                self.body_int[i] += inp.body_rates[i] * h;
+                self.kin_int[i] += kin[i] * h;
+            }
+        }
         self.acc_int += (u_t * e[0].cos() * e[1].cos() / m - g) * h;
+        self.judge_units(e);
         if self.t >= WINDOW {
-            self.judge(e, inp.vel[2], inp.pos[2] - inp.r[2]);
+            self.judge(inp.vel[2], inp.pos[2] - inp.r[2]);
+        }
+    }
+
+    /// The window so far: roll and pitch against their rates' integrals, p and q against the
+    /// body rates of the Euler angles.
+    fn judge_units(&mut self, e: &Vector3<f64>) {
+        for i in 0..2 {
+            if let Some(ratio) = off_by_degrees(e[i] - self.angles0[i], self.rate_int[i]) {
+                self.raise(DEGREES, ratio);
+            }
+            // Both are rate integrals (smooth). p, q a 57th of the Euler angles' body rates: the
+            // Euler rates are in degrees (raised above).
+            let ratio = self.body_int[i] / self.kin_int[i];
+            if self.body_int[i].abs() > MIN_RATE_TURN && ratio > 20.0 {
+                self.raise(BODY_DEGREES, ratio);
+            }
         }
     }
 
     /// The end of a window (`dz`: the altitude less its reference).
-    fn judge(&mut self, e: &Vector3<f64>, vz: f64, dz: f64) {
-        for i in 0..2 {
-            let (turn, int) = (e[i] - self.angles0[i], self.rate_int[i]);
-            let ratio = turn / int;
-            if (turn.abs() > MIN_TURN || int.abs() > MIN_TURN) && (ratio > 20.0 || (ratio > 0.0 && ratio < 0.05)) {
-                self.raise(DEGREES, ratio);
-            }
-        }
+    fn judge(&mut self, vz: f64, dz: f64) {
         let dv = vz - self.vz0;
         let runaway = dz.abs() > AWAY && dz * vz > 0.0;
         let against = runaway && dv.abs() > MIN_DV && self.acc_int.abs() > MIN_DV && dv * self.acc_int < 0.0;
@@ -138,8 +169,21 @@ impl Plausibility {
     pub fn is_finite(&self) -> bool {
         let r = self.rates0.is_none_or(|(a, b)| a.iter().chain(b.iter()).all(|x| x.is_finite()));
         let v = [self.t, self.vz0, self.acc_int, self.angles0[0], self.angles0[1], self.rate_int[0], self.rate_int[1]];
-        r && v.iter().all(|x| x.is_finite()) && self.ff_var < 6
+        let w = self.body_int.iter().chain(self.kin_int.iter());
+        r && v.iter().chain(w).all(|x| x.is_finite()) && self.ff_var < 6
     }
+}
+
+/// The ratio of a turn to the integral of its rate `int` where they disagree by about 57
+/// (degrees against radians; 20 and 1/20 leave room for noise): a rate integral of more than
+/// MIN_RATE_TURN over a turn 20 times smaller (rates too large), or a turn of more than MIN_TURN
+/// over an integral 20 times smaller (angles too large). The rate integral is smooth, an angle
+/// change has the noise of two samples: the first needs less.
+fn off_by_degrees(turn: f64, int: f64) -> Option<f64> {
+    let ratio = turn / int;
+    let rates_large = int.abs() > MIN_RATE_TURN && ratio > 0.0 && ratio < 0.05;
+    let angles_large = turn.abs() > MIN_TURN && ratio > 20.0;
+    (rates_large || angles_large).then_some(ratio)
 }
 
 #[cfg(test)]
@@ -196,7 +240,103 @@ mod tests {
             p.measured(&inp, 1e-3, M * G, M, G, true);
         }
         assert_eq!(p.raised, DEGREES);
-        assert!((p.value[0] - 57.3).abs() < 3.0, "ratio {}", p.value[0]);
+        // (raised at the first tenth of a radian, 12 ms in: the integral's rectangle rule lags)
+        assert!((p.value[0] - 57.3).abs() < 6.0, "ratio {}", p.value[0]);
+    }
+
+    /// A roll manoeuvre of 0.05 rad at 3 rad/s sampled every `h` with the Euler rates scaled
+    /// by `euler_scale` and the body rates by `body_scale` (the angles in rad); when the first
+    /// cause is raised [s].
+    fn scaled_rates(euler_scale: f64, body_scale: f64, yaw_rate: f64, h: f64) -> (Plausibility, Option<f64>) {
+        let mut p = Plausibility::default();
+        for k in 0..(1.0 / h) as usize {
+            let t = k as f64 * h;
+            let mut inp =
+                Inputs { euler: Vector3::new(0.05 * (3.0 * t).sin(), 0.02, yaw_rate * t), ..Default::default() };
+            let de = Vector3::new(0.15 * (3.0 * t).cos(), 0.0, yaw_rate);
+            inp.euler_rates = de * euler_scale;
+            inp.body_rates = quad_model::kinematics::body_from_euler_rates(&inp.euler, &de) * body_scale;
+            p.measured(&inp, h, M * G, M, G, true);
+            if p.raised != 0 {
+                return (p, Some(t));
+            }
+        }
+        (p, None)
+    }
+
+    #[test]
+    fn noisy_hover_raises_nothing() {
+        // Three times the catalogue's sensor noise (2e-4 rad, 2e-3 rad/s, as the campaigns'
+        // largest) on a slow sway of 5 mrad, for a minute at each step: no window reads units.
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut gauss = |sigma: f64| {
+            // (the sum of 12 uniforms less 6: unit variance)
+            let mut sum = -6.0;
+            for _ in 0..12 {
+                seed ^= seed << 13;
+                seed ^= seed >> 7;
+                seed ^= seed << 17;
+                sum += (seed >> 11) as f64 / (1u64 << 53) as f64;
+            }
+            sigma * sum
+        };
+        for h in [1e-3, 1e-2] {
+            let mut p = Plausibility::default();
+            for k in 0..(60.0 / h) as usize {
+                let t = k as f64 * h;
+                let mut inp = Inputs::default();
+                let (a, w) = (0.005, std::f64::consts::PI);
+                let (e, de) = (
+                    Vector3::new(a * (w * t).sin(), a * (w * t).cos(), 0.0),
+                    Vector3::new(a * w * (w * t).cos(), -a * w * (w * t).sin(), 0.0),
+                );
+                inp.euler = e.map(|x| x + gauss(6e-4));
+                inp.euler_rates = de.map(|x| x + gauss(6e-3));
+                inp.body_rates = quad_model::kinematics::body_from_euler_rates(&e, &de).map(|x| x + gauss(6e-3));
+                p.measured(&inp, h, M * G, M, G, true);
+            }
+            assert_eq!(p.raised, 0, "h = {h}: {:?}", p.value);
+        }
+    }
+
+    #[test]
+    fn a_slow_pitch_with_its_rate_in_degrees_is_raised_within_a_few_milliradians() {
+        // As flown with phi_dot .. psi_dot in deg/s: the attitude law's rate feedback, 57 times
+        // too strong, lets pitch creep (1.4 mrad in 0.12 s) while its rate reads 0.02 "rad/s";
+        // eq. (5) flagged a rotor at 0.123 s
+        let mut p = Plausibility::default();
+        let d = 180.0 / std::f64::consts::PI;
+        let mut raised = None;
+        for k in 0..125 {
+            let t = k as f64 * 1e-3;
+            let mut inp = Inputs::default();
+            inp.euler[1] = 0.09 * t * t;
+            inp.euler_rates[1] = d * 0.18 * t;
+            inp.body_rates[1] = 0.18 * t;
+            p.measured(&inp, 1e-3, M * G, M, G, true);
+            if p.raised != 0 && raised.is_none() {
+                raised = Some(t);
+            }
+        }
+        assert_eq!(p.raised, DEGREES);
+        assert!(raised.unwrap() < 0.1, "raised at {raised:?}");
+    }
+
+    #[test]
+    fn rates_in_degrees_are_raised_early_in_a_manoeuvre() {
+        let d = 180.0 / std::f64::consts::PI;
+        for h in [1e-3, 2e-2] {
+            // Euler rates (and body rates) in deg/s: within 40 ms, before a flag could come
+            let (p, at) = scaled_rates(d, d, 0.0, h);
+            assert_eq!(p.raised, DEGREES, "h = {h}");
+            assert!(at.unwrap() <= 0.04 + h, "h = {h}: raised at {at:?}");
+            // only p, q, r in deg/s
+            let (p, at) = scaled_rates(1.0, d, 0.0, h);
+            assert_eq!(p.raised, BODY_DEGREES, "h = {h}");
+            assert!(at.unwrap() <= 0.04 + h && (p.value[4] - d).abs() < 6.0, "h = {h}: {at:?} {}", p.value[4]);
+            // consistent, also while yawing at 2 rad/s tilted: nothing
+            assert_eq!(scaled_rates(1.0, 1.0, 2.0, h).1, None, "h = {h}");
+        }
     }
 
     #[test]

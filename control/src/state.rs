@@ -8,7 +8,7 @@ use crate::config::{Config, Gains};
 use crate::control::{plan, Asmc, PositionPid, SecondOrderFilter, Shaper};
 use crate::design::Design;
 use crate::fdi::{self, observer_y, Indicators, Observer, StepResidual};
-use crate::io::{Inputs, Outputs};
+use crate::io::{Heading, Inputs, Outputs};
 use crate::supervisor::{self, FtcMode, Supervisor, SPIN_PROBE_WINDOW};
 
 /// The controller's whole state (part of the FMU state).
@@ -76,6 +76,8 @@ pub struct State {
     pub plan_tilted: bool,
     /// the reference shaper (control::shape)
     pub shaper: Shaper,
+    /// the measured heading made continuous (the measure stage)
+    pub heading: Heading,
     /// the time of the last reading beyond what a rotor can lose (fdi::diagnose)
     pub implausible_at: Option<f64>,
     /// the plausibility checks of the inputs (plausibility)
@@ -124,6 +126,7 @@ impl State {
             plan_scale: None,
             plan_tilted: false,
             shaper: Shaper::default(),
+            heading: Heading::new(inp.euler[2]),
             implausible_at: None,
             plausibility: Default::default(),
         }
@@ -212,6 +215,7 @@ impl State {
             && self.step_doubt.is_finite()
             && self.probe.is_finite();
         if !self.shaper.is_finite()
+            || !self.heading.is_finite()
             || !self.plausibility.is_finite()
             || self.implausible_at.is_some_and(|t| !t.is_finite())
         {

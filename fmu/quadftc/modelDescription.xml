@@ -174,7 +174,7 @@
       <Real unit="m" start="0"/>
     </ScalarVariable>
     <!-- index 19 -->
-    <ScalarVariable name="psi_ref" valueReference="18" description="Reference yaw" causality="input" variability="continuous">
+    <ScalarVariable name="psi_ref" valueReference="18" description="Reference heading (yaw), turned to the short way" causality="input" variability="continuous">
       <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
     <!-- index 20 -->

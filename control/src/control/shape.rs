@@ -26,6 +26,8 @@
 //! that moves is left to the offset as before (a raw ramp against a line is a manoeuvre: the
 //! campaigns fly those).
 
+use std::f64::consts::PI;
+
 use nalgebra::{SVector, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -210,6 +212,11 @@ pub struct Shaper {
     pub xy: Offset<2>,
     pub z: Offset<1>,
     pub psi: Offset<1>,
+    /// whole turns (a multiple of 2 pi) added to the heading input: psi_ref is a heading, and a
+    /// jump of it is flown the short way (PX4 and ArduPilot wrap the yaw error alike), so a
+    /// heading that a generator wraps at +-pi is not a full turn and psi_ref = 3 pi / 2 from 0
+    /// turns by -pi / 2; the shaped psi_ref is psi_ref + turns + psi.off
+    pub turns: f64,
     /// the inputs of the last fresh measurement: (x, y, z, psi) and the velocity and
     /// acceleration feed-forward (x, y, z)
     pub last: Option<([f64; 4], Vector3<f64>, Vector3<f64>)>,
@@ -238,7 +245,7 @@ impl Shaper {
             // reference again, as at the first tick.
             let jumped = (0..4).any(|i| (here[i] - self.here[i]).abs() > REANCHOR);
             if jumped && self.last.is_some() {
-                (self.xy, self.z, self.psi, self.last) = Default::default();
+                (self.xy, self.z, self.psi, self.turns, self.last) = Default::default();
             }
             self.here = here;
             match self.last {
@@ -257,7 +264,7 @@ impl Shaper {
         self.xy.step(|_| lim.speed, a, j, ts);
         self.z.step(|dir| if dir[0] > 0.0 { lim.climb } else { lim.sink }, a, j, ts);
         self.psi.step(|_| lim.yaw_rate, a, j, ts);
-        if self.xy.at_rest() && self.z.at_rest() && self.psi.at_rest() && self.ff.is_zero() {
+        if self.xy.at_rest() && self.z.at_rest() && self.psi.at_rest() && self.turns == 0.0 && self.ff.is_zero() {
             return *inp;
         }
         let (xy, z, ff) = (&self.xy, &self.z, &self.ff);
@@ -266,7 +273,11 @@ impl Shaper {
             r: inp.r + v3(&xy.off, z.off[0]),
             dr: (inp.dr - ff.vel) + v3(&xy.vel, z.vel[0]),
             ddr: (inp.ddr - ff.acc) + v3(&xy.acc, z.acc[0]),
-            psi_ref: inp.psi_ref + self.psi.off[0],
+            psi_ref: if self.turns == 0.0 {
+                inp.psi_ref + self.psi.off[0]
+            } else {
+                (inp.psi_ref + self.turns) + self.psi.off[0]
+            },
             ..*inp
         }
     }
@@ -342,10 +353,24 @@ impl Shaper {
                 match i {
                     0 | 1 => self.xy.off[i] -= j,
                     2 => self.z.off[0] -= j,
-                    _ => self.psi.off[0] -= j,
+                    _ => self.take_heading(j),
                 }
             }
         }
+    }
+
+    /// Takes a jump `j` of the heading input into the offset, less the whole turns that bring
+    /// the turn still to fly (-offset) within [-pi, pi] (the nearest equivalent heading); a turn
+    /// within them is taken as it is, bit for bit.
+    fn take_heading(&mut self, j: f64) {
+        let to_fly = j - self.psi.off[0];
+        if to_fly.abs() <= PI {
+            self.psi.off[0] -= j;
+            return;
+        }
+        let k = 2.0 * PI * (to_fly / (2.0 * PI)).round();
+        self.turns -= k;
+        self.psi.off[0] -= j - k;
     }
 
     /// Takes each jump `dv(i)` of the velocity flown (x, y, z) into the offset's velocity (0:
@@ -365,7 +390,12 @@ impl Shaper {
     pub fn is_finite(&self) -> bool {
         let last =
             self.last.is_none_or(|(r, dr, ddr)| r.iter().chain(dr.iter()).chain(ddr.iter()).all(|x| x.is_finite()));
-        self.xy.is_finite() && self.z.is_finite() && self.psi.is_finite() && last && self.ff.is_finite()
+        self.xy.is_finite()
+            && self.z.is_finite()
+            && self.psi.is_finite()
+            && self.turns.is_finite()
+            && last
+            && self.ff.is_finite()
     }
 }
 
@@ -453,6 +483,34 @@ mod tests {
         // a small error is the position law's, not the shaper's
         let mut sh = Shaper::default();
         assert_eq!(sh.shape(&lim, &Reach::UNBOUNDED, &hover(0.03), true, ts), hover(0.03));
+    }
+
+    #[test]
+    fn a_heading_is_turned_to_the_short_way() {
+        // psi_ref = 3 pi / 2 typed at 1 s with the vehicle at 0 is a turn of -pi / 2
+        let (lim, ts) = (limits(), 1e-3);
+        let mut sh = Shaper::default();
+        let mut last = 0.0;
+        for k in 0..8000 {
+            let mut inp = hover(0.0);
+            inp.psi_ref = if k < 1000 { 0.0 } else { 1.5 * PI };
+            let s = sh.shape(&lim, &Reach::UNBOUNDED, &inp, true, ts);
+            assert!((s.psi_ref - last).abs() <= lim.yaw_rate * ts + 1e-9, "tick {k}: {last} -> {}", s.psi_ref);
+            assert!((-0.5 * PI - 1e-6..=0.0).contains(&s.psi_ref), "tick {k}: {}", s.psi_ref);
+            last = s.psi_ref;
+        }
+        assert!((last + 0.5 * PI).abs() < 1e-3 && sh.turns == -2.0 * PI, "{last} {}", sh.turns);
+        // A heading that its generator wraps into (-pi, pi], turning through pi at 0.5 rad/s
+        // (within the limits), is flown as the continuous turn it is.
+        let mut sh = Shaper::default();
+        for k in 0..4000 {
+            let a = 2.5 + 0.5 * k as f64 * ts;
+            let mut inp = hover(0.0);
+            (inp.psi_ref, inp.euler[2]) = (crate::control::wrap_pi(a), a);
+            let s = sh.shape(&lim, &Reach::UNBOUNDED, &inp, true, ts);
+            assert!((s.psi_ref - a).abs() < 1e-3, "tick {k}: {} for {a}", s.psi_ref);
+        }
+        assert_eq!(sh.turns, 2.0 * PI);
     }
 
     #[test]

@@ -41,7 +41,7 @@ pub fn diagnose(
     // rotor that reads it is set aside (flag).
     let event = if judged && !obs.near_ground { implausible(s, g, obs, t) } else { Event::None };
     // Inputs in the wrong units or frame (plausibility) make every reading meaningless: no flag.
-    let miswired = s.plausibility.raised & (crate::plausibility::DEGREES | crate::plausibility::Z_DOWN) != 0;
+    let miswired = s.plausibility.raised & crate::plausibility::MISWIRED != 0;
     let held = miswired || obs.resting || s.implausible_at.is_some_and(|t0| t - t0 < IMPLAUSIBLE_HOLD);
     (if held { hold(s, g, obs, fresh) } else { flag(cfg, d, s, g, obs, fresh) }, event)
 }

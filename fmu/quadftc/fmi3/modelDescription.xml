@@ -113,7 +113,7 @@
     <Float64 name="x_ref" valueReference="15" description="Reference x" causality="input" variability="continuous" unit="m" start="0"/>
     <Float64 name="y_ref" valueReference="16" description="Reference y" causality="input" variability="continuous" unit="m" start="0"/>
     <Float64 name="z_ref" valueReference="17" description="Reference altitude" causality="input" variability="continuous" unit="m" start="0"/>
-    <Float64 name="psi_ref" valueReference="18" description="Reference yaw" causality="input" variability="continuous" unit="rad" displayUnit="deg" start="0"/>
+    <Float64 name="psi_ref" valueReference="18" description="Reference heading (yaw), turned to the short way" causality="input" variability="continuous" unit="rad" displayUnit="deg" start="0"/>
     <Float64 name="x_ref_dot" valueReference="19" description="Feed-forward: reference velocity x" causality="input" variability="continuous" unit="m/s" start="0"/>
     <Float64 name="y_ref_dot" valueReference="20" description="Feed-forward: reference velocity y" causality="input" variability="continuous" unit="m/s" start="0"/>
     <Float64 name="z_ref_dot" valueReference="21" description="Feed-forward: reference velocity z" causality="input" variability="continuous" unit="m/s" start="0"/>

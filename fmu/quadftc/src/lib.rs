@@ -113,7 +113,7 @@ variable_table! { V, OWN;
     XRef = Variable::input("x_ref", XRef, "m", "Reference x"),
     YRef = Variable::input("y_ref", YRef, "m", "Reference y"),
     ZRef = Variable::input("z_ref", ZRef, "m", "Reference altitude"),
-    PsiRef = Variable::input("psi_ref", PsiRef, "rad", "Reference yaw"),
+    PsiRef = Variable::input("psi_ref", PsiRef, "rad", "Reference heading (yaw), turned to the short way"),
     XRefDot = Variable::input("x_ref_dot", XRefDot, "m/s", "Feed-forward: reference velocity x"),
     YRefDot = Variable::input("y_ref_dot", YRefDot, "m/s", "Feed-forward: reference velocity y"),
     ZRefDot = Variable::input("z_ref_dot", ZRefDot, "m/s", "Feed-forward: reference velocity z"),
@@ -860,6 +860,12 @@ const REFERENCES: [&str; 6] = ["x_ref", "y_ref", "z_ref", "x_ref_dot", "y_ref_do
 /// Warning bits beside the controller's plausibility causes.
 const NO_INPUTS: u8 = 64;
 const LONG_STEP: u8 = 128;
+/// ftc_mode 1 with thrust limits (logged by initialize, which runs again after each setter in
+/// Initialization Mode).
+const PAPER_LIMITED: u8 = 32;
+const _: () = assert!(
+    PAPER_LIMITED & (plausibility::MISWIRED | plausibility::RATES_UNCONNECTED | plausibility::FEED_FORWARD) == 0
+);
 /// The longest communication step the tests and campaigns fly [s].
 pub const TESTED_STEP: f64 = 0.02;
 
@@ -884,6 +890,13 @@ fn warn_doubts(reported: &mut u8, c: &Controller, io: &Store, h: f64, log: &mut 
             "{f}: phi, theta: at {t} s after the start roll or pitch changes {} times what phi_dot, theta_dot \
              integrate to, or beyond a turn: are the angles (or their rates) in degrees? The inputs are rad, rad/s",
             Num(p.value[0])
+        ));
+    }
+    if new & plausibility::BODY_DEGREES != 0 {
+        log.warning(format_args!(
+            "{f}: p, q: at {t} s after the start they integrate to {} times the body rates that phi .. psi and \
+             their rates give: are p, q, r in degrees per second? The inputs are rad/s",
+            Num(p.value[4])
         ));
     }
     if new & plausibility::Z_DOWN != 0 {
@@ -1072,6 +1085,18 @@ impl Model for QuadFtc {
         let inp = inputs(io);
         check_inputs(&inp)?;
         let c = Controller::new(cfg, &gains(io, &cfg), &inp)?;
+        if cfg.ftc == FtcMode::Paper && cfg.thrust_limits && self.reported & PAPER_LIMITED == 0 {
+            self.reported |= PAPER_LIMITED;
+            // The catalogue flies this on purpose (scenario1_physical_mode1); a user who meant
+            // the paper's setting has set only one of the two.
+            log.warning(format_args!(
+                "{}: ftc_mode = 1 (the paper's eq. (56)) with thrust_limits = true: eq. (56) asks the rotor \
+                 opposite a lost one for negative thrust, which is clamped at 0, and after a total loss the \
+                 vehicle tilts and swings away; the paper's setting is thrust_limits = false on both FMUs, \
+                 physical rotors want ftc_mode = 2",
+                log.call()
+            ));
+        }
         if let Some(j) = c.state.indicators.failed {
             log_event(
                 log,

@@ -188,3 +188,37 @@ fn enumerations_are_int64_in_fmi3_and_integer_in_fmi2() {
     fresh2().set_integer(&mode, &[0]).unwrap();
     assert!(fresh2().set_integer(&mode, &[3]).is_err());
 }
+
+#[test]
+fn the_papers_law_with_physical_rotors_is_warned_of_once() {
+    let warnings = |mode: i32, limits: bool| {
+        let lines = std::sync::Arc::new(std::sync::Mutex::new(Vec::<String>::new()));
+        let sink = lines.clone();
+        let mut i =
+            fmi2_cs::Instance::<QuadFtc>::instantiate("c", &fmi2_cs::guid_of::<QuadFtc>(), None, true, move |m| {
+                if m.level == fmi_core::logging::Level::Warning {
+                    sink.lock().unwrap().push(m.message.to_string())
+                }
+            })
+            .unwrap();
+        i.setup_experiment(None, 0.0, None).unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.set_integer(&[V::FtcModeP as u32], &[mode]).unwrap();
+        i.set_boolean(&[V::ThrustLimits as u32], &[limits]).unwrap();
+        // initialize runs again for each getter after a setter
+        for z in [0.5, 1.0] {
+            i.set_real(&[V::Z as u32], &[z]).unwrap();
+            i.get_real(&[V::FCmd1 as u32], &mut [0.0]).unwrap();
+        }
+        i.exit_initialization_mode().unwrap();
+        let w = lines.lock().unwrap().clone();
+        w
+    };
+    let w = warnings(1, true);
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(w[0].contains("fmi2ExitInitializationMode") || w[0].contains("fmi2GetReal"), "{w:?}");
+    assert!(w[0].contains("ftc_mode = 1") && w[0].contains("thrust_limits = false"), "{w:?}");
+    // The paper's setting, and the physical law with physical rotors, say nothing.
+    assert!(warnings(1, false).is_empty());
+    assert!(warnings(2, true).is_empty());
+}
