@@ -102,6 +102,17 @@ def test_rates_in_degrees_per_second(names, words):
     assert failed == 0 and len(warnings) == 1, warnings
 
 
+def test_a_heading_in_degrees():
+    # psi in degrees (the rest in rad): a turn reads 57 times its rate's integral; it was not
+    # checked (only roll and pitch were). The yaw loop, 57 times too strong, turns slowly: a
+    # window sees a turn of 0.1 (degrees) 0.43 s after the step.
+    deg = lambda m: m | {"psi": math.degrees(m["psi"])}
+    warnings, failed, _ = fly(3.0, wire=deg, refs=lambda t: {"z_ref": 1.0, "psi_ref": 0.5 if t >= 1.0 else 0.0})
+    w = one(warnings, "phi, theta, psi", "degrees")
+    assert 1.0 < float(w.split(" at ")[1].split(" s after")[0]) < 1.5, w
+    assert failed == 0, warnings
+
+
 def test_a_heading_wrapped_at_pi_flies_as_the_continuous_one():
     # Most simulators wrap yaw into (-pi, pi]: the controller reads a jump of 2 pi at each wrap.
     # Held at psi_ref = pi with sensor noise the heading wraps back and forth: that flight is the

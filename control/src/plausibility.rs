@@ -3,8 +3,8 @@
 //! Each cause is raised once per run (the FMU logs it as a warning and carries on: the standard
 //! has no status for a suspicious input). Checked on fresh measurements before any flag (after
 //! a failure the spin mode's motion is not the model's):
-//! - angles in degrees (or rates in degrees): within a window the change of roll or pitch is
-//!   about 57 times (or a 57th of) the integral of its rate; roll or pitch beyond a full turn;
+//! - angles in degrees (or rates in degrees): within a window the change of roll, pitch or yaw
+//!   is about 57 times (or a 57th of) the integral of its rate; roll or pitch beyond a full turn;
 //!   judged at every measurement, so that it is raised within the first tenth of a radian of
 //!   a manoeuvre, before a flag (rates 57 times too large flag a rotor within 0.12 s);
 //! - body rates in degrees: within a window p, q integrate to about 57 times (or a 57th of)
@@ -63,8 +63,8 @@ pub struct Plausibility {
     /// the window: its length so far, roll and pitch at its start and their rates' integral,
     /// the vertical velocity at its start and the integral of the acceleration the thrust gives
     pub t: f64,
-    pub angles0: [f64; 2],
-    pub rate_int: [f64; 2],
+    pub angles0: [f64; 3],
+    pub rate_int: [f64; 3],
     /// the integrals of p, q and of the p, q the Euler angles and rates give
     pub body_int: [f64; 2],
     pub kin_int: [f64; 2],
@@ -90,10 +90,10 @@ impl Plausibility {
             self.raise(RATES_UNCONNECTED, moving);
         }
         if self.t == 0.0 {
-            (self.angles0, self.vz0) = ([e[0], e[1]], inp.vel[2]);
+            (self.angles0, self.vz0) = ([e[0], e[1], e[2]], inp.vel[2]);
         }
         self.t += h;
-        for i in 0..2 {
+        for i in 0..3 {
             self.rate_int[i] += inp.euler_rates[i] * h;
         }
         if body_rates {
@@ -110,13 +110,15 @@ impl Plausibility {
         }
     }
 
-    /// The window so far: roll and pitch against their rates' integrals, p and q against the
-    /// body rates of the Euler angles.
+    /// The window so far: each Euler angle against its rate's integral (the heading made
+    /// continuous by the measure stage), p and q against the body rates of the Euler angles.
     fn judge_units(&mut self, e: &Vector3<f64>) {
-        for i in 0..2 {
+        for i in 0..3 {
             if let Some(ratio) = off_by_degrees(e[i] - self.angles0[i], self.rate_int[i]) {
                 self.raise(DEGREES, ratio);
             }
+        }
+        for i in 0..2 {
             // Both are rate integrals (smooth). p, q a 57th of the Euler angles' body rates: the
             // Euler rates are in degrees (raised above).
             let ratio = self.body_int[i] / self.kin_int[i];
@@ -168,8 +170,8 @@ impl Plausibility {
 
     pub fn is_finite(&self) -> bool {
         let r = self.rates0.is_none_or(|(a, b)| a.iter().chain(b.iter()).all(|x| x.is_finite()));
-        let v = [self.t, self.vz0, self.acc_int, self.angles0[0], self.angles0[1], self.rate_int[0], self.rate_int[1]];
-        let w = self.body_int.iter().chain(self.kin_int.iter());
+        let v = [self.t, self.vz0, self.acc_int];
+        let w = self.angles0.iter().chain(&self.rate_int).chain(&self.body_int).chain(&self.kin_int);
         r && v.iter().chain(w).all(|x| x.is_finite()) && self.ff_var < 6
     }
 }
@@ -265,9 +267,30 @@ mod tests {
     }
 
     #[test]
+    fn a_heading_in_degrees_is_raised_at_its_first_turn() {
+        // a yaw turn at 0.5 rad/s with psi in degrees, its rate in rad/s
+        let mut p = Plausibility::default();
+        let mut raised = None;
+        for k in 0..250 {
+            let t = k as f64 * 1e-3;
+            let mut inp = Inputs::default();
+            inp.euler[2] = (0.5 * t).to_degrees();
+            inp.euler_rates[2] = 0.5;
+            inp.body_rates[2] = 0.5;
+            p.measured(&inp, 1e-3, M * G, M, G, true);
+            if p.raised != 0 && raised.is_none() {
+                raised = Some(t);
+            }
+        }
+        assert_eq!(p.raised, DEGREES);
+        assert!(raised.unwrap() < 0.01 && p.value[0] > 20.0, "{raised:?} {}", p.value[0]);
+    }
+
+    #[test]
     fn noisy_hover_raises_nothing() {
         // Three times the catalogue's sensor noise (2e-4 rad, 2e-3 rad/s, as the campaigns'
-        // largest) on a slow sway of 5 mrad, for a minute at each step: no window reads units.
+        // largest) on a slow sway of 5 mrad while turning at 0.3 rad/s, for a minute at each
+        // step: no window reads units.
         let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
         let mut gauss = |sigma: f64| {
             // (the sum of 12 uniforms less 6: unit variance)
@@ -287,8 +310,8 @@ mod tests {
                 let mut inp = Inputs::default();
                 let (a, w) = (0.005, std::f64::consts::PI);
                 let (e, de) = (
-                    Vector3::new(a * (w * t).sin(), a * (w * t).cos(), 0.0),
-                    Vector3::new(a * w * (w * t).cos(), -a * w * (w * t).sin(), 0.0),
+                    Vector3::new(a * (w * t).sin(), a * (w * t).cos(), 0.3 * t),
+                    Vector3::new(a * w * (w * t).cos(), -a * w * (w * t).sin(), 0.3),
                 );
                 inp.euler = e.map(|x| x + gauss(6e-4));
                 inp.euler_rates = de.map(|x| x + gauss(6e-3));

@@ -887,8 +887,9 @@ fn warn_doubts(reported: &mut u8, c: &Controller, io: &Store, h: f64, log: &mut 
     let (f, t) = (log.call(), Time(c.state.elapsed));
     if new & plausibility::DEGREES != 0 {
         log.warning(format_args!(
-            "{f}: phi, theta: at {t} s after the start roll or pitch changes {} times what phi_dot, theta_dot \
-             integrate to, or beyond a turn: are the angles (or their rates) in degrees? The inputs are rad, rad/s",
+            "{f}: phi, theta, psi: at {t} s after the start an angle changes {} times what its rate (phi_dot, \
+             theta_dot, psi_dot) integrates to, or roll or pitch is beyond a turn: are the angles (or their rates) in \
+             degrees, or the rates unconnected? The inputs are rad, rad/s",
             Num(p.value[0])
         ));
     }
