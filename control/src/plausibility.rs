@@ -60,7 +60,7 @@ pub struct Plausibility {
     /// changed since
     pub rates0: Option<(Vector3<f64>, Vector3<f64>)>,
     pub rates_moved: bool,
-    /// the window: its length so far, roll and pitch at its start and their rates' integral,
+    /// the window: its length so far, the Euler angles at its start and their rates' integrals,
     /// the vertical velocity at its start and the integral of the acceleration the thrust gives
     pub t: f64,
     pub angles0: [f64; 3],
