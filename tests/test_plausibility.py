@@ -163,6 +163,21 @@ def test_inputs_never_set_before_the_first_step():
     assert statuses == [1] + [0] * 9
 
 
+def test_inputs_left_unconnected_are_named():
+    # a partial connection (the angles forgotten) flew on zeros with no warning: now one, naming
+    # them, on the first step (which returns fmi2Warning)
+    statuses = []
+    partial = lambda m: {k: v for k, v in m.items() if k not in ("phi", "theta", "psi")}
+    warnings, _, _ = fly(0.01, wire=partial, statuses=statuses)
+    w = one(warnings, "phi, theta, psi were never set before the first step")
+    assert "fmi2DoStep" in w and statuses == [1] + [0] * 9, (w, statuses)
+    # p q r unconnected where the controller derives them (body_rates_source = euler): nothing
+    no_rates = lambda m: {k: v for k, v in m.items() if k not in ("p", "q", "r")}
+    warnings, _, _ = fly(0.01, wire=no_rates, ctrl={"body_rates_source": 1})
+    assert warnings == [], warnings
+    one(fly(0.01, wire=no_rates)[0], "p, q, r were never set")
+
+
 def test_a_communication_step_beyond_the_tested_range():
     statuses = []
     warnings, _, _ = fly(0.2, h=0.05, statuses=statuses)

@@ -634,6 +634,9 @@ impl<M: Model, D: Dialect> Instance<M, D> {
         }
         for (&vr, &x) in vrs.iter().zip(vals) {
             apply(&mut self.store, vr as usize, x);
+            if self.slots[vr as usize].input {
+                self.store.mark_input_set(vr);
+            }
         }
         if parameter {
             self.store.parameters_changed();

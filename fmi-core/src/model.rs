@@ -502,6 +502,10 @@ pub struct Store {
     /// Counts the setter calls that set an input (see [`Store::inputs_version`]).
     #[serde(default)]
     inputs_set: u64,
+    /// Which variables (by value reference) a setter has set as inputs (see
+    /// [`Store::input_was_set`]).
+    #[serde(default)]
+    inputs_seen: Vec<bool>,
 }
 
 impl PartialEq for Store {
@@ -522,6 +526,7 @@ impl Store {
             strings: vec![CString::default(); n],
             parameters_set: 0,
             inputs_set: 0,
+            inputs_seen: vec![false; n],
         };
         for v in vars {
             let i = v.vr as usize;
@@ -551,6 +556,19 @@ impl Store {
     /// Marks the inputs set (the setters do; a model's own tests may).
     pub fn inputs_changed(&mut self) {
         self.inputs_set = self.inputs_set.wrapping_add(1);
+    }
+    /// Whether a setter has set input `vr` since instantiation (a master that connects only
+    /// some of a model's inputs leaves the others at their start values).
+    #[inline]
+    pub fn input_was_set(&self, vr: impl Into<u32>) -> bool {
+        self.inputs_seen.get(vr.into() as usize).copied().unwrap_or(false)
+    }
+    /// Marks input `vr` set (the setters do).
+    #[inline]
+    pub fn mark_input_set(&mut self, vr: u32) {
+        if let Some(seen) = self.inputs_seen.get_mut(vr as usize) {
+            *seen = true;
+        }
     }
     /// Marks the parameters changed (the setters do; a model's own tests may).
     pub fn parameters_changed(&mut self) {

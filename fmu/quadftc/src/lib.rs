@@ -869,12 +869,58 @@ const _: () = assert!(
 /// The longest communication step the tests and campaigns fly [s].
 pub const TESTED_STEP: f64 = 0.02;
 
+/// The measurement inputs (the plant's outputs) a master never set: a partial connection. The
+/// body rates only where the controller reads them (body_rates_source = inputs).
+struct Unset<'a>(&'a Store, &'a Config);
+
+const MEASUREMENTS: [V; 15] = [
+    V::Phi,
+    V::Theta,
+    V::Psi,
+    V::PhiDot,
+    V::ThetaDot,
+    V::PsiDot,
+    V::X,
+    V::Y,
+    V::Z,
+    V::XDot,
+    V::YDot,
+    V::ZDot,
+    V::P,
+    V::Q,
+    V::R,
+];
+
+impl Unset<'_> {
+    fn names(&self) -> impl Iterator<Item = &'static str> + '_ {
+        let read = |v: &V| !matches!(v, V::P | V::Q | V::R) || !self.1.body_rates_from_euler;
+        let unset = MEASUREMENTS.into_iter().filter(move |v| read(v) && !self.0.input_was_set(*v as u32));
+        unset.map(|v| VARIABLES.iter().find(|x| x.vr == v as u32).map_or("?", |x| x.name))
+    }
+
+    fn any(&self) -> bool {
+        self.names().next().is_some()
+    }
+}
+
+impl std::fmt::Display for Unset<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        for (k, name) in self.names().enumerate() {
+            write!(f, "{}{name}", if k == 0 { "" } else { ", " })?;
+        }
+        let n = self.names().count();
+        write!(f, " {}", if n == 1 { "was" } else { "were" })
+    }
+}
+
 /// Logs each new plausibility warning once: the controller's causes, inputs never set before
 /// the first step, a communication step beyond the tested range.
 fn warn_doubts(reported: &mut u8, c: &Controller, io: &Store, h: f64, log: &mut Log) {
     let p = &c.state.plausibility;
     let mut new = p.raised & !*reported;
-    if io.inputs_version() == 0 && *reported & NO_INPUTS == 0 {
+    // (at the first step: a master that connects an input sets it before then)
+    let first = c.state.elapsed == h;
+    if *reported & NO_INPUTS == 0 && (io.inputs_version() == 0 || first && Unset(io, c.cfg()).any()) {
         new |= NO_INPUTS;
     }
     if h > TESTED_STEP * (1.0 + 1e-9) && *reported & LONG_STEP == 0 {
@@ -927,10 +973,16 @@ fn warn_doubts(reported: &mut u8, c: &Controller, io: &Store, h: f64, log: &mut 
             REFERENCES[v.min(5) % 3]
         ));
     }
-    if new & NO_INPUTS != 0 {
+    if new & NO_INPUTS != 0 && io.inputs_version() == 0 {
         log.warning(format_args!(
             "{f}: no input was set before the first step: phi .. r and x_ref .. psi_ref are their start values; \
              connect the plant's outputs to the inputs of the same name"
+        ));
+    } else if new & NO_INPUTS != 0 {
+        log.warning(format_args!(
+            "{f}: {} never set before the first step (each is its start value, 0): connect the plant's outputs \
+             to the inputs of the same name",
+            Unset(io, c.cfg())
         ));
     }
     if new & LONG_STEP != 0 {
