@@ -40,7 +40,7 @@ impl Heading {
     pub fn continuous(&mut self, psi: f64) -> f64 {
         let jump = psi - self.last;
         if jump.abs() > std::f64::consts::PI {
-            self.turns -= std::f64::consts::TAU * (jump / std::f64::consts::TAU).round();
+            self.turns -= crate::control::whole_turns(jump);
         }
         self.last = psi;
         if self.turns == 0.0 {

@@ -20,3 +20,9 @@ pub use shape::{Reach, ShapeLimits, Shaper};
 pub fn wrap_pi(a: f64) -> f64 {
     (a + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI
 }
+
+/// The whole turns (a multiple of 2 pi) nearest to the angle `a`: a - whole_turns(a) is within
+/// [-pi, pi].
+pub fn whole_turns(a: f64) -> f64 {
+    std::f64::consts::TAU * (a / std::f64::consts::TAU).round()
+}

@@ -368,7 +368,7 @@ impl Shaper {
             self.psi.off[0] -= j;
             return;
         }
-        let k = 2.0 * PI * (to_fly / (2.0 * PI)).round();
+        let k = super::whole_turns(to_fly);
         self.turns -= k;
         self.psi.off[0] -= j - k;
     }
