@@ -121,11 +121,10 @@ pub enum Sample {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::f64::consts::{PI, TAU};
 
     #[test]
     fn a_heading_wrapped_at_pi_is_made_continuous_and_a_continuous_one_passes_bit_for_bit() {
-        let wrap = |a: f64| (a + PI).rem_euclid(TAU) - PI;
+        let wrap = crate::control::wrap_pi;
         let (mut wrapped, mut continuous) = (Heading::new(0.0), Heading::new(0.0));
         // a turn of 3 revolutions at 12.7 rad/s (the spin mode's) sampled every 20 ms, and back
         for k in (0..750).chain((0..750).rev()) {

@@ -873,29 +873,12 @@ pub const TESTED_STEP: f64 = 0.02;
 /// body rates only where the controller reads them (body_rates_source = inputs).
 struct Unset<'a>(&'a Store, &'a Config);
 
-const MEASUREMENTS: [V; 15] = [
-    V::Phi,
-    V::Theta,
-    V::Psi,
-    V::PhiDot,
-    V::ThetaDot,
-    V::PsiDot,
-    V::X,
-    V::Y,
-    V::Z,
-    V::XDot,
-    V::YDot,
-    V::ZDot,
-    V::P,
-    V::Q,
-    V::R,
-];
-
 impl Unset<'_> {
+    /// The measurement terminal's members never set (its one list of the plant's outputs).
     fn names(&self) -> impl Iterator<Item = &'static str> + '_ {
-        let read = |v: &V| !matches!(v, V::P | V::Q | V::R) || !self.1.body_rates_from_euler;
-        let unset = MEASUREMENTS.into_iter().filter(move |v| read(v) && !self.0.input_was_set(*v as u32));
-        unset.map(|v| VARIABLES.iter().find(|x| x.vr == v as u32).map_or("?", |x| x.name))
+        let read = |n: &str| !matches!(n, "p" | "q" | "r") || !self.1.body_rates_from_euler;
+        let set = |n: &str| VARIABLES.iter().any(|v| v.name == n && self.0.input_was_set(v.vr));
+        quad_fmu_common::MEASUREMENTS.members.iter().copied().filter(move |n| read(n) && !set(n))
     }
 
     fn any(&self) -> bool {
