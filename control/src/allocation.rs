@@ -53,6 +53,34 @@ impl Allocation {
         self.e * f
     }
 
+    /// Healthy vehicle at its limits: eq. (2)'s F = E^-1 U wherever every rotor can give it;
+    /// else, in this order, the roll and pitch torques (scaled together, so their direction is
+    /// kept), the total thrust nearest U_T, then the yaw torque nearest the request, each rotor
+    /// within [0, f_max]. Roll and pitch first, as PX4's mixer does: clipping each rotor
+    /// instead takes the torque a tilted vehicle at full thrust needs to stay upright (in
+    /// moderate and severe turbulence, healthy flights were lost so). The thrust direction
+    /// (1, 1, 1, 1) and the yaw direction n = (1, -1, 1, -1) move the pairs (1, 3) and (2, 4)
+    /// each by an offset of its own, so the torques fit where each pair's spread is within f_max.
+    pub fn tilt_first(&self, u: &Vector4<f64>, f_max: f64) -> Vector4<f64> {
+        let full = self.e_inv * u;
+        if full.iter().all(|f| (0.0..=f_max).contains(f)) {
+            return full;
+        }
+        let rp = self.e_inv * Vector4::new(0.0, u[1], u[2], 0.0);
+        let spread = (rp[0] - rp[2]).abs().max((rp[1] - rp[3]).abs());
+        let rp = if spread > f_max { rp * (f_max / spread) } else { rp };
+        // the offsets a of rotors 1 and 3 and b of rotors 2 and 4 that keep them within bounds
+        let (a_lo, a_hi) = (-rp[0].min(rp[2]), f_max - rp[0].max(rp[2]));
+        let (b_lo, b_hi) = (-rp[1].min(rp[3]), f_max - rp[1].max(rp[3]));
+        // thrust offset c = (a + b) / 2, yaw offset s = (a - b) / 2 (max after min: where
+        // rounding leaves an empty interval, its lower end, and the clamp below)
+        let c = (u[0] / 4.0).min(0.5 * (a_hi + b_hi)).max(0.5 * (a_lo + b_lo));
+        let s_req = (self.e_inv * Vector4::new(0.0, 0.0, 0.0, u[3]))[0];
+        let s = s_req.min((a_hi - c).min(c - b_lo)).max((a_lo - c).max(c - b_hi));
+        let n = Vector4::new(1.0, -1.0, 1.0, -1.0);
+        (rp + Vector4::repeat(c) + n * s).map(|f| f.clamp(0.0, f_max))
+    }
+
     /// Allocation with priorities for a vehicle whose rotor i can give at most `p_max[i]`
     /// (its remaining effectiveness times F_max): produced thrusts P in [0, p_max] with, in
     /// this order, as much of the total thrust U_T as possible, then of the roll and pitch
@@ -159,6 +187,11 @@ pub fn allocate(
             f[j] /= eta;
             f
         }
+        (None, None) if cfg.thrust_limits => {
+            let f = d.alloc.tilt_first(&u, cfg.f_max);
+            s.yaw_cut = (d.alloc.wrench(&f)[3] - u[3]).abs() > 1e-9;
+            f
+        }
         (None, None) => d.alloc.healthy(&u),
     }
 }
@@ -254,6 +287,49 @@ mod tests {
         assert!((w[0] - 0.65 * 9.81).abs() < 1e-9, "{w}");
         assert!(w[1] > 0.0 && (w[2] / w[1] - 0.2).abs() < 1e-9, "direction kept: {w}");
         assert!(f.iter().zip(caps.iter()).all(|(&x, &m)| (-1e-12..=m + 1e-12).contains(&x)), "{f}");
+    }
+
+    #[test]
+    fn tilt_first_keeps_roll_and_pitch_then_thrust_then_yaw() {
+        let a = alloc();
+        let fm = 3.507; // 2.2 x hover
+        let within = |f: &Vector4<f64>| f.iter().all(|x| (0.0..=fm).contains(x));
+        // Within the limits it is eq. (2)'s inverse, to the bit.
+        let u = Vector4::new(6.4, 0.02, -0.01, 0.001);
+        assert_eq!(a.tilt_first(&u, fm), a.healthy(&u));
+        // Full thrust with a roll and a pitch torque and some yaw: the torques are kept, the
+        // thrust gives way, and the yaw is what the most thrust leaves (each pair at its
+        // ceiling). Clipping each rotor instead loses a quarter of the roll and nearly all the pitch.
+        let u = Vector4::new(4.0 * fm, 0.2, -0.1, 0.02);
+        let f = a.tilt_first(&u, fm);
+        let w = a.wrench(&f);
+        assert!(within(&f), "{f}");
+        assert!((w[1] - u[1]).abs() < 1e-12 && (w[2] - u[2]).abs() < 1e-12, "{w}");
+        // the most thrust that leaves room for them: each pair's spread below f_max
+        let (d13, d24) = (0.1 / 0.23, 0.2 / 0.23);
+        assert!((w[0] - (4.0 * fm - d13 - d24)).abs() < 1e-9, "{w}");
+        assert!((f[0].max(f[2]) - fm).abs() < 1e-12 && (f[1].max(f[3]) - fm).abs() < 1e-12, "{f}");
+        let clipped = a.healthy(&u).map(|x| x.clamp(0.0, fm));
+        let wc = a.wrench(&clipped);
+        assert!(wc[1] < 0.8 * u[1] && wc[2].abs() < 0.1 * u[2].abs(), "{wc}");
+        // A yaw request beyond what the thrust leaves is cut; the thrust is kept.
+        let u = Vector4::new(0.4, 0.0, 0.0, 0.05);
+        let (f, w) = (a.tilt_first(&u, fm), a.wrench(&a.tilt_first(&u, fm)));
+        assert!(within(&f) && (w[0] - 0.4).abs() < 1e-12 && w[1].abs() + w[2].abs() < 1e-12, "{w}");
+        assert!((w[3] - 4.0 * (7.5e-7 / 3.13e-5) * 0.1).abs() < 1e-12, "{w}");
+        // Torques beyond any thrust: scaled together (direction kept), each pair spanning
+        // [0, f_max], at the thrust asked for.
+        let u = Vector4::new(2.0 * fm, 3.0, 1.5, 0.0);
+        let w = a.wrench(&a.tilt_first(&u, fm));
+        assert!((w[1] / w[2] - 2.0).abs() < 1e-12, "{w}");
+        assert!((w[1] - fm * 0.23).abs() < 1e-9, "{w}");
+        assert!((w[0] - u[0]).abs() < 1e-9, "{w}");
+        // Little thrust and a torque: the thrust rises just enough for it, no rotor below 0.
+        let u = Vector4::new(0.2, 0.3, 0.0, 0.0);
+        let f = a.tilt_first(&u, fm);
+        let w = a.wrench(&f);
+        assert!(within(&f) && (w[1] - 0.3).abs() < 1e-12, "{f}");
+        assert!(f[1].min(f[3]) < 1e-12, "{f}");
     }
 
     #[test]

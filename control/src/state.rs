@@ -54,6 +54,9 @@ pub struct State {
     pub eta: f64,
     /// four-rotor mode: the last tick's yaw torque could not be given
     pub yaw_given_up: bool,
+    /// healthy vehicle: the last tick's yaw torque was cut at the rotors' limits
+    /// (allocation::Allocation::tilt_first)
+    pub yaw_cut: bool,
     /// rotor_reaction: the rotors' drag torque about z of the last command (the state of the
     /// yaw command's shaping filter)
     pub yaw_drag: f64,
@@ -116,6 +119,7 @@ impl State {
             escalate_count: 0,
             eta: 1.0,
             yaw_given_up: false,
+            yaw_cut: false,
             yaw_drag: 0.0,
             spin_extra: 0.0,
             answered: false,

@@ -34,8 +34,11 @@ pub fn law(
         let f = &s.filt[a];
         // Four-rotor mode: yaw has the lowest priority and may be given up; its
         // adaptation is frozen, so that a yaw error the rotors cannot correct never winds
-        // the integrators up.
-        let adapt = !(a == 2 && partial.is_some());
+        // the integrators up. So too while the healthy allocation cuts yaw at the rotors'
+        // limits (s.yaw_cut): in moderate turbulence at full thrust the adapted yaw request
+        // grew to 1.5 N m (the rotors give at most 0.15 N m at hover thrust) and spun the
+        // vehicle up.
+        let adapt = !(a == 2 && (partial.is_some() || s.yaw_cut));
         let ga = if d.regime.delayed_attitude { delayed_gains(&g.att[a], cfg, a == 2) } else { g.att[a] };
         if d.regime.delayed_attitude {
             s.asmc[a].gamma = s.asmc[a].gamma.min(ga.gamma_max);
