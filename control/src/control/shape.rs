@@ -11,7 +11,9 @@
 //!
 //! Only jumps are shaped: the change of an input between two fresh measurements beyond what its
 //! feed-forward velocity explains over that time, if larger than `jump` or than the axis's rate
-//! limit moves over that time. A reference with consistent feed-forward (the catalogue's circles
+//! limit moves over that time. Jumps of the velocity and of the acceleration feed-forward are
+//! taken alike into the offset's velocity and acceleration (the end of a smoothstep take-off
+//! steps the acceleration), so what is flown moves within the acceleration and jerk limits. A reference with consistent feed-forward (the catalogue's circles
 //! and lines) or that moves within the limits passes unchanged, bit for bit; a ramp without
 //! feed-forward faster than the limits is followed at the limits (a sequence of small jumps).
 //!
@@ -60,6 +62,9 @@ const BRAKE_SHARE: f64 = 0.6;
 /// The smallest jump of the velocity feed-forward between two measurements that is always
 /// shaped [m/s] (a smaller one is shaped if faster than the acceleration limit).
 const VEL_JUMP: f64 = 0.02;
+/// The smallest jump of the acceleration flown between two measurements that is always shaped
+/// [m/s2] (a smaller one is shaped if faster than the jerk limit).
+const ACC_JUMP: f64 = 0.1;
 /// A measured position [m] or heading [rad] that moves more than this between two measurements
 /// is not a flight but a measurement connected late (Shaper::shape).
 const REANCHOR: f64 = 0.5;
@@ -342,6 +347,18 @@ impl Shaper {
             dv[i] = if j.abs() > VEL_JUMP || j.abs() > moved { j } else { 0.0 };
         }
         self.take_velocity(|i| dv[i]);
+        // A jump of the acceleration flown (the end of a smoothstep take-off: -1.9 m/s2 to 0 at
+        // once over 5 m in 4 s) is a step of the attitude set-point where the vehicle is tilted
+        // against a wind, and a step of every rotor's command: taken into the offset's
+        // acceleration, so the shaped acceleration moves within the jerk limit (a feed-forward
+        // cut or flown again included).
+        let moved = lim.jerk * h;
+        let mut da = [0.0; 3];
+        for (i, da) in da.iter_mut().enumerate() {
+            let j = (inp.ddr[i] - self.ff.acc[i]) - (prev_ddr[i] - before.acc[i]);
+            *da = if j.abs() > ACC_JUMP || j.abs() > moved { j } else { 0.0 };
+        }
+        self.take_acceleration(|i| da[i]);
     }
 
     /// Takes each jump `jump(i)` of (x, y, z, psi) into the offset (0: none), so that the shaped
@@ -382,6 +399,20 @@ impl Shaper {
                 match i {
                     0 | 1 => self.xy.vel[i] -= j,
                     _ => self.z.vel[0] -= j,
+                }
+            }
+        }
+    }
+
+    /// Takes each jump `da(i)` of the acceleration flown (x, y, z) into the offset's
+    /// acceleration (0: none).
+    fn take_acceleration(&mut self, da: impl Fn(usize) -> f64) {
+        for i in 0..3 {
+            let j = da(i);
+            if j != 0.0 {
+                match i {
+                    0 | 1 => self.xy.acc[i] -= j,
+                    _ => self.z.acc[0] -= j,
                 }
             }
         }
@@ -559,6 +590,42 @@ mod tests {
     }
 
     #[test]
+    fn the_end_of_a_smoothstep_take_off_is_flown_within_the_jerk_limit() {
+        // z = 5 m s^2 (3 - 2 s) with s = t / 4 s and its feed-forward: the acceleration steps from
+        // -1.875 m/s2 to 0 at 4 s. Shaped, it moves within the jerk limit; the shaped altitude
+        // dips 7 cm below the input (the jerk-limited end of the deceleration) and the input
+        // passes unchanged again within 5 s.
+        let (lim, ts) = (limits(), 1e-3);
+        for every in [1, 20] {
+            let mut sh = Shaper::default();
+            let (mut prev_a, mut worst, mut done) = (None::<f64>, 0.0_f64, None);
+            for k in 0..10000 {
+                let t = (k - k % every) as f64 * ts;
+                let s = (t / 4.0).min(1.0);
+                let mut inp = hover(0.0);
+                inp.r[2] = 5.0 * s * s * (3.0 - 2.0 * s);
+                inp.dr[2] = 5.0 * 6.0 * s * (1.0 - s) / 4.0;
+                inp.ddr[2] = if s < 1.0 { 5.0 * (6.0 - 12.0 * s) / 16.0 } else { 0.0 };
+                inp.pos[2] = inp.r[2];
+                let out = sh.shape(&lim, &Reach::UNBOUNDED, &inp, k % every == 0, ts);
+                if k > 1000 {
+                    let a = prev_a.unwrap();
+                    // (between a generator's samples the input's own acceleration holds)
+                    let allowed = lim.jerk * ts + if k % every == 0 { 0.1 } else { 0.0 };
+                    assert!((out.ddr[2] - a).abs() <= allowed + 1e-9, "every {every}, tick {k}: {a} -> {}", out.ddr[2]);
+                }
+                prev_a = Some(out.ddr[2]);
+                worst = worst.max((out.r[2] - inp.r[2]).abs());
+                if k > 4000 && done.is_none() && out == inp {
+                    done = Some(k);
+                }
+            }
+            assert!(worst < 0.08, "every {every}: {worst} m from the input");
+            assert!(done.is_some_and(|k| k < 9000), "every {every}: at rest from tick {done:?}");
+        }
+    }
+
+    #[test]
     fn a_measurement_connected_after_the_first_tick_anchors_the_reference_again() {
         // tick 0 sees the start values (z = 0), the next the vehicle hovering at z_ref = 1
         let (lim, ts) = (limits(), 1e-3);
@@ -600,7 +667,7 @@ mod tests {
                 let case = format!("every {every} ticks, variable {var} = {value}");
                 // (found after FF_HOLD: until then it is flown, as a generator's held outputs
                 // need, within the limits; then the offset brings the vehicle back: 0.22 m at
-                // x_ref_dot = 50 m/s, 0.38 m at z_ref_ddot = 5 m/s2)
+                // x_ref_dot = 50 m/s, 0.24 m at z_ref_ddot = 5 m/s2, whose step the jerk limit takes)
                 assert!(far < 0.5, "{case}: {far} m from the input");
                 // (what is flown is the offset's return, within the limits)
                 assert!(fast <= lim.speed + 1e-9, "{case}: flown at {fast} m/s");
