@@ -346,7 +346,7 @@ impl Shaper {
                 - 0.5 * ((inp.ddr[i] - cut.acc[i]) + (prev_ddr[i] - was.acc[i])) * h;
             dv[i] = if j.abs() > VEL_JUMP || j.abs() > moved { j } else { 0.0 };
         }
-        self.take_velocity(|i| dv[i]);
+        self.take_derivative(&dv, false);
         // A jump of the acceleration flown (the end of a smoothstep take-off: -1.9 m/s2 to 0 at
         // once over 5 m in 4 s) is a step of the attitude set-point where the vehicle is tilted
         // against a wind, and a step of every rotor's command: taken into the offset's
@@ -358,7 +358,7 @@ impl Shaper {
             let j = (inp.ddr[i] - self.ff.acc[i]) - (prev_ddr[i] - before.acc[i]);
             *da = if j.abs() > ACC_JUMP || j.abs() > moved { j } else { 0.0 };
         }
-        self.take_acceleration(|i| da[i]);
+        self.take_derivative(&da, true);
     }
 
     /// Takes each jump `jump(i)` of (x, y, z, psi) into the offset (0: none), so that the shaped
@@ -390,29 +390,16 @@ impl Shaper {
         self.psi.off[0] -= j - k;
     }
 
-    /// Takes each jump `dv(i)` of the velocity flown (x, y, z) into the offset's velocity (0:
-    /// none).
-    fn take_velocity(&mut self, dv: impl Fn(usize) -> f64) {
-        for i in 0..3 {
-            let j = dv(i);
+    /// Takes each jump `d[i]` of the velocity flown (x, y, z) into the offset's velocity, or
+    /// with `acceleration` of the acceleration flown into its acceleration (0: none).
+    fn take_derivative(&mut self, d: &[f64; 3], acceleration: bool) {
+        let (xy, z) =
+            if acceleration { (&mut self.xy.acc, &mut self.z.acc) } else { (&mut self.xy.vel, &mut self.z.vel) };
+        for (i, &j) in d.iter().enumerate() {
             if j != 0.0 {
                 match i {
-                    0 | 1 => self.xy.vel[i] -= j,
-                    _ => self.z.vel[0] -= j,
-                }
-            }
-        }
-    }
-
-    /// Takes each jump `da(i)` of the acceleration flown (x, y, z) into the offset's
-    /// acceleration (0: none).
-    fn take_acceleration(&mut self, da: impl Fn(usize) -> f64) {
-        for i in 0..3 {
-            let j = da(i);
-            if j != 0.0 {
-                match i {
-                    0 | 1 => self.xy.acc[i] -= j,
-                    _ => self.z.acc[0] -= j,
+                    0 | 1 => xy[i] -= j,
+                    _ => z[0] -= j,
                 }
             }
         }
