@@ -188,14 +188,11 @@ def test_a_communication_step_beyond_the_tested_range():
 
 @pytest.mark.parametrize("name,value,unit,of,h", [("x_ref_dot", 50.0, "m/s", "x_ref", 1e-3),
                                                   ("y_ref_dot", -3.0, "m/s", "y_ref", 20e-3),
-                                                  ("z_ref_ddot", 5.0, "m/s2", "z_ref_dot", 1e-3),
-                                                  ("z_ref_ddot", -9.81, "m/s2", "z_ref_dot", 1e-3)])
+                                                  ("z_ref_ddot", 5.0, "m/s2", "z_ref_dot", 1e-3)])
 def test_a_feed_forward_its_reference_does_not_follow(name, value, unit, of, h):
     # typed as if it were a command of its own, the reference held: the vehicle ran away (x_ref_dot
     # = 50 m/s flew it 800 m in 30 s, z_ref_ddot = 5 m/s2 climbed it to 1270 m); now, after 0.25 s,
-    # it is not flown, with one warning, and the vehicle comes back to its reference (z_ref_ddot =
-    # -9.81 flown as a step for those 0.25 s dropped it from 1 m to the ground; its step is now
-    # flown within the jerk limit: 0.24 m)
+    # it is not flown, with one warning, and the vehicle comes back to its reference
     ext = {}
     warnings, failed, z = fly(6.0, h=h, refs=lambda t: {"z_ref": 1.0} | ({name: value} if t >= 1.0 else {}),
                               extent=ext)

@@ -11,11 +11,12 @@
 //!
 //! Only jumps are shaped: the change of an input between two fresh measurements beyond what its
 //! feed-forward velocity explains over that time, if larger than `jump` or than the axis's rate
-//! limit moves over that time. Jumps of the velocity and of the acceleration feed-forward are
-//! taken alike into the offset's velocity and acceleration (the end of a smoothstep take-off
-//! steps the acceleration), so what is flown moves within the acceleration and jerk limits. A reference with consistent feed-forward (the catalogue's circles
-//! and lines) or that moves within the limits passes unchanged, bit for bit; a ramp without
-//! feed-forward faster than the limits is followed at the limits (a sequence of small jumps).
+//! limit moves over that time. A jump of the velocity feed-forward is taken into the offset's
+//! velocity; a step of the acceleration feed-forward (the end of a smoothstep take-off) into a
+//! part not flown yet that returns within the jerk limit without moving the reference's path.
+//! A reference with consistent feed-forward (the catalogue's circles and lines) or that moves
+//! within the limits passes unchanged, bit for bit; a ramp without feed-forward faster than the
+//! limits is followed at the limits (a sequence of small jumps).
 //!
 //! A feed-forward is the reference's own derivative. One that its reference does not follow
 //! (a velocity typed while the position stays, an acceleration while the velocity stays) would
@@ -231,6 +232,18 @@ pub struct Shaper {
     pub here: [f64; 4],
     /// feed-forward its reference does not follow (not flown)
     pub ff: Unfollowed,
+    /// the part of the steps of the acceleration flown not flown yet (x, y, z) [m/s2]: it
+    /// returns to zero within the jerk limit and, unlike the offset, is not integrated into the
+    /// shaped velocity and position, so the reference stays on the path typed (integrated, a
+    /// circle that starts at 8.8 m/s2 left its path by metres while the offset spent the step)
+    pub acc: Vector3<f64>,
+    /// the jerk of the acceleration flown between the last two measurements [m/s3]: a
+    /// manoeuvre's acceleration is expected to go on changing so
+    pub jerk: Vector3<f64>,
+    /// a change of the acceleration flown taken into `acc` at the last measurement, to be told
+    /// by this one from the start of a manoeuvre: a manoeuvre goes on changing so, and its
+    /// change is then given back; a step does not, and stays taken [m/s2]
+    pub pending: Vector3<f64>,
 }
 
 impl Shaper {
@@ -251,6 +264,7 @@ impl Shaper {
             let jumped = (0..4).any(|i| (here[i] - self.here[i]).abs() > REANCHOR);
             if jumped && self.last.is_some() {
                 (self.xy, self.z, self.psi, self.turns, self.last) = Default::default();
+                (self.acc, self.jerk, self.pending) = Default::default();
             }
             self.here = here;
             match self.last {
@@ -269,15 +283,22 @@ impl Shaper {
         self.xy.step(|_| lim.speed, a, j, ts);
         self.z.step(|dir| if dir[0] > 0.0 { lim.climb } else { lim.sink }, a, j, ts);
         self.psi.step(|_| lim.yaw_rate, a, j, ts);
-        if self.xy.at_rest() && self.z.at_rest() && self.psi.at_rest() && self.turns == 0.0 && self.ff.is_zero() {
+        if self.acc != Vector3::zeros() {
+            let xy = Vector2::new(self.acc[0], self.acc[1]);
+            let xy = xy - clamp_norm(xy, j * ts);
+            self.acc = Vector3::new(xy[0], xy[1], self.acc[2] - self.acc[2].clamp(-j * ts, j * ts));
+        }
+        let offsets_at_rest = self.xy.at_rest() && self.z.at_rest() && self.psi.at_rest();
+        if offsets_at_rest && self.turns == 0.0 && self.ff.is_zero() && self.acc == Vector3::zeros() {
             return *inp;
         }
         let (xy, z, ff) = (&self.xy, &self.z, &self.ff);
         let v3 = |h: &Vector2<f64>, v: f64| Vector3::new(h[0], h[1], v);
+        let ddr = (inp.ddr - ff.acc) + v3(&xy.acc, z.acc[0]);
         Inputs {
             r: inp.r + v3(&xy.off, z.off[0]),
             dr: (inp.dr - ff.vel) + v3(&xy.vel, z.vel[0]),
-            ddr: (inp.ddr - ff.acc) + v3(&xy.acc, z.acc[0]),
+            ddr: if self.acc == Vector3::zeros() { ddr } else { ddr + self.acc },
             psi_ref: if self.turns == 0.0 {
                 inp.psi_ref + self.psi.off[0]
             } else {
@@ -346,19 +367,43 @@ impl Shaper {
                 - 0.5 * ((inp.ddr[i] - cut.acc[i]) + (prev_ddr[i] - was.acc[i])) * h;
             dv[i] = if j.abs() > VEL_JUMP || j.abs() > moved { j } else { 0.0 };
         }
-        self.take_derivative(&dv, false);
-        // A jump of the acceleration flown (the end of a smoothstep take-off: -1.9 m/s2 to 0 at
-        // once over 5 m in 4 s) is a step of the attitude set-point where the vehicle is tilted
-        // against a wind, and a step of every rotor's command: taken into the offset's
-        // acceleration, so the shaped acceleration moves within the jerk limit (a feed-forward
-        // cut or flown again included).
-        let moved = lim.jerk * h;
-        let mut da = [0.0; 3];
-        for (i, da) in da.iter_mut().enumerate() {
-            let j = (inp.ddr[i] - self.ff.acc[i]) - (prev_ddr[i] - before.acc[i]);
-            *da = if j.abs() > ACC_JUMP || j.abs() > moved { j } else { 0.0 };
+        self.take_velocity(|i| dv[i]);
+        self.take_acceleration_steps(lim, inp, &before, prev_ddr, h);
+    }
+
+    /// A step of the acceleration flown (the end of a smoothstep take-off: -1.9 m/s2 to 0 at
+    /// once over 5 m in 4 s) is a step of the attitude set-point where the vehicle is tilted
+    /// against a wind, and a step of every rotor's command: taken into `acc`, so the
+    /// acceleration flown moves within the jerk limit (a feed-forward cut or flown again
+    /// included). A change beyond what the last jerk explains is taken at once and told at the
+    /// next measurement: not continued, it was a step; continued, it was a manoeuvre's
+    /// (a circle's acceleration changes at any jerk), which is given back and flown as typed.
+    fn take_acceleration_steps(
+        &mut self,
+        lim: &ShapeLimits,
+        inp: &Inputs,
+        before: &Unfollowed,
+        prev_ddr: Vector3<f64>,
+        h: f64,
+    ) {
+        for i in 0..3 {
+            let da = (inp.ddr[i] - self.ff.acc[i]) - (prev_ddr[i] - before.acc[i]);
+            let j = da - self.jerk[i] * h;
+            let beyond = j.abs() > ACC_JUMP || j.abs() > lim.jerk * h;
+            let acc = &mut self.acc[i];
+            if self.pending[i] != 0.0 {
+                if !beyond {
+                    // (what is left of it: `acc` has returned towards zero since)
+                    let c = -self.pending[i];
+                    *acc -= if c < 0.0 { acc.clamp(c, 0.0) } else { acc.clamp(0.0, c) };
+                }
+                self.pending[i] = 0.0;
+            } else if beyond {
+                *acc -= j;
+                self.pending[i] = j;
+            }
+            self.jerk[i] = da / h;
         }
-        self.take_derivative(&da, true);
     }
 
     /// Takes each jump `jump(i)` of (x, y, z, psi) into the offset (0: none), so that the shaped
@@ -390,16 +435,15 @@ impl Shaper {
         self.psi.off[0] -= j - k;
     }
 
-    /// Takes each jump `d[i]` of the velocity flown (x, y, z) into the offset's velocity, or
-    /// with `acceleration` of the acceleration flown into its acceleration (0: none).
-    fn take_derivative(&mut self, d: &[f64; 3], acceleration: bool) {
-        let (xy, z) =
-            if acceleration { (&mut self.xy.acc, &mut self.z.acc) } else { (&mut self.xy.vel, &mut self.z.vel) };
-        for (i, &j) in d.iter().enumerate() {
+    /// Takes each jump `dv(i)` of the velocity flown (x, y, z) into the offset's velocity (0:
+    /// none).
+    fn take_velocity(&mut self, dv: impl Fn(usize) -> f64) {
+        for i in 0..3 {
+            let j = dv(i);
             if j != 0.0 {
                 match i {
-                    0 | 1 => xy[i] -= j,
-                    _ => z[0] -= j,
+                    0 | 1 => self.xy.vel[i] -= j,
+                    _ => self.z.vel[0] -= j,
                 }
             }
         }
@@ -414,6 +458,7 @@ impl Shaper {
             && self.turns.is_finite()
             && last
             && self.ff.is_finite()
+            && self.acc.iter().chain(self.jerk.iter()).chain(self.pending.iter()).all(|x| x.is_finite())
     }
 }
 
@@ -579,14 +624,13 @@ mod tests {
     #[test]
     fn the_end_of_a_smoothstep_take_off_is_flown_within_the_jerk_limit() {
         // z = 5 m s^2 (3 - 2 s) with s = t / 4 s and its feed-forward: the acceleration steps from
-        // -1.875 m/s2 to 0 at 4 s. Shaped, it moves within the jerk limit; the shaped altitude
-        // dips 7 cm below the input (the jerk-limited end of the deceleration) and the input
-        // passes unchanged again within 5 s.
+        // -1.875 m/s2 to 0 at 4 s. Flown, it moves within the jerk limit and is the input's again
+        // 0.24 s later; the position and velocity are the input's throughout.
         let (lim, ts) = (limits(), 1e-3);
         for every in [1, 20] {
             let mut sh = Shaper::default();
-            let (mut prev_a, mut worst, mut done) = (None::<f64>, 0.0_f64, None);
-            for k in 0..10000 {
+            let (mut prev_a, mut done) = (None::<f64>, None);
+            for k in 0..6000 {
                 let t = (k - k % every) as f64 * ts;
                 let s = (t / 4.0).min(1.0);
                 let mut inp = hover(0.0);
@@ -595,20 +639,49 @@ mod tests {
                 inp.ddr[2] = if s < 1.0 { 5.0 * (6.0 - 12.0 * s) / 16.0 } else { 0.0 };
                 inp.pos[2] = inp.r[2];
                 let out = sh.shape(&lim, &Reach::UNBOUNDED, &inp, k % every == 0, ts);
-                if k > 1000 {
-                    let a = prev_a.unwrap();
+                assert_eq!((out.r, out.dr), (inp.r, inp.dr), "every {every}, tick {k}");
+                if let Some(a) = prev_a {
                     // (between a generator's samples the input's own acceleration holds)
                     let allowed = lim.jerk * ts + if k % every == 0 { 0.1 } else { 0.0 };
                     assert!((out.ddr[2] - a).abs() <= allowed + 1e-9, "every {every}, tick {k}: {a} -> {}", out.ddr[2]);
                 }
                 prev_a = Some(out.ddr[2]);
-                worst = worst.max((out.r[2] - inp.r[2]).abs());
                 if k > 4000 && done.is_none() && out == inp {
                     done = Some(k);
                 }
             }
-            assert!(worst < 0.08, "every {every}: {worst} m from the input");
-            assert!(done.is_some_and(|k| k < 9000), "every {every}: at rest from tick {done:?}");
+            assert!(done.is_some_and(|k| k <= 4240), "every {every}: the input's again from tick {done:?}");
+        }
+    }
+
+    #[test]
+    fn a_manoeuvre_whose_acceleration_changes_faster_than_the_jerk_limit_is_flown_as_typed() {
+        // circles of 2 m at 3 s (18 m/s3) and 1 m at 2 s (31 m/s3) with their feed-forward, at
+        // 1 ms and 20 ms measurements: a continued change of the acceleration is a manoeuvre's,
+        // not a step (had each change beyond the jerk limit been taken into the shaper's offset,
+        // the shaped reference ran 52 and 111 m away); only the first change is held back, for
+        // one measurement
+        let (lim, ts) = (limits(), 1e-3);
+        for (r, period) in [(2.0, 3.0), (1.0, 2.0)] {
+            let w = 2.0 * PI / period;
+            for every in [1, 20] {
+                let mut sh = Shaper::default();
+                for k in 0..10000 {
+                    let t = (k - k % every) as f64 * ts;
+                    let mut inp = hover(0.0);
+                    let (s, c) = (w * t).sin_cos();
+                    inp.r = Vector3::new(r * s, r * (1.0 - c), 1.0);
+                    inp.dr = Vector3::new(r * w * c, r * w * s, 0.0);
+                    inp.ddr = Vector3::new(-r * w * w * s, r * w * w * c, 0.0);
+                    inp.pos = inp.r;
+                    let out = sh.shape(&lim, &Reach::UNBOUNDED, &inp, k % every == 0, ts);
+                    let case = format!("r {r}, period {period}, every {every}, tick {k}");
+                    assert_eq!((out.r, out.dr), (inp.r, inp.dr), "{case}");
+                    if k >= 2 * every {
+                        assert_eq!(out.ddr, inp.ddr, "{case}");
+                    }
+                }
+            }
         }
     }
 
@@ -654,7 +727,7 @@ mod tests {
                 let case = format!("every {every} ticks, variable {var} = {value}");
                 // (found after FF_HOLD: until then it is flown, as a generator's held outputs
                 // need, within the limits; then the offset brings the vehicle back: 0.22 m at
-                // x_ref_dot = 50 m/s, 0.24 m at z_ref_ddot = 5 m/s2, whose step the jerk limit takes)
+                // x_ref_dot = 50 m/s, 0.38 m at z_ref_ddot = 5 m/s2)
                 assert!(far < 0.5, "{case}: {far} m from the input");
                 // (what is flown is the offset's return, within the limits)
                 assert!(fast <= lim.speed + 1e-9, "{case}: flown at {fast} m/s");
